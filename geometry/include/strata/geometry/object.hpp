@@ -1,0 +1,65 @@
+#pragma once
+// strata::Object: anything a fingertip can be projected onto and lifted from.
+// Analytic surfaces (surface.hpp) and meshed objects (mesh_object.hpp) implement it;
+// fictitious/, planner/ and the command line use only this interface.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "strata/geometry/types.hpp"
+
+namespace strata {
+
+/// Largest |z| on each side of the surface for which projection inverts lift
+/// (project(lift(u, v, z)) == (u, v, z)). infinity where unbounded.
+struct Reach {
+  double inside = 0;   ///< for z < 0
+  double outside = 0;  ///< for z > 0
+};
+
+class Object {
+ public:
+  virtual ~Object() = default;
+
+  /// Short human-readable description ("egg", "mesh armadillo.off (52000 triangles)").
+  virtual std::string name() const = 0;
+
+  /// Axis-aligned bounds of the surface in the object frame.
+  virtual Box3 bounds() const = 0;
+
+  /// True if the object carries a (u, v) chart; without one only closest-mode projection works.
+  virtual bool has_chart() const = 0;
+
+  /// Domain of the (u, v) chart. Throws strata::Error if has_chart() is false.
+  virtual ChartDomain domain() const = 0;
+
+  /// Projection of p (object frame) onto the surface. Global in closest mode.
+  virtual Projection project(const Vec3& p, ProjectionMode mode = ProjectionMode::closest) const = 0;
+
+  /// Coherent projection: same result as project(p, mode), but starts from a previous result
+  /// for a nearby point (trajectories), which makes it much cheaper.
+  virtual Projection project_near(const Vec3& p, const Projection& previous,
+                                  ProjectionMode mode = ProjectionMode::closest) const {
+    return project(p, mode);
+  }
+
+  /// Batch projection on all cores (TBB); results in input order.
+  virtual std::vector<Projection> project_all(const std::vector<Vec3>& points,
+                                              ProjectionMode mode = ProjectionMode::closest) const;
+
+  /// Lift (u, v, z) to space. Throws strata::Error without a chart or outside the domain.
+  virtual Lifted lift(const SurfaceCoords& coords, ProjectionMode mode = ProjectionMode::closest) const = 0;
+
+  /// Where lift and project are inverse to each other (see Reach).
+  virtual Reach reach(ProjectionMode mode = ProjectionMode::closest) const = 0;
+};
+
+/// Builds an object from a command-line SPEC: "egg", "sphere[:R]", "ellipsoid:A,B,C",
+/// "peanut", or a mesh file path (OFF, OBJ, PLY, STL). Throws strata::Error on a bad SPEC.
+std::unique_ptr<Object> make_object(const std::string& spec);
+
+/// Brings v into the chart's periodic range and checks u (and non-periodic v) against the domain;
+/// throws strata::Error naming the offending coordinate otherwise.
+SurfaceCoords normalize_coords(const ChartDomain& domain, SurfaceCoords coords);
+
+}  // namespace strata

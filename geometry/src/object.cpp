@@ -1,0 +1,48 @@
+#include "strata/geometry/object.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "strata/geometry/error.hpp"
+
+namespace strata {
+
+std::vector<Projection> Object::project_all(const std::vector<Vec3>& points, ProjectionMode mode) const {
+  std::vector<Projection> out(points.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) out[i] = project(points[i], mode);
+                    });
+  return out;
+}
+
+SurfaceCoords normalize_coords(const ChartDomain& d, SurfaceCoords c) {
+  auto fail = [](const char* name, double value, double lo, double hi) {
+    std::ostringstream msg;
+    msg.precision(17);
+    msg << name << " = " << value << " is outside the chart domain [" << lo << ", " << hi << "]";
+    throw Error(msg.str());
+  };
+  if (!std::isfinite(c.u) || !std::isfinite(c.v) || !std::isfinite(c.z))
+    throw Error("surface coordinates must be finite numbers");
+  // A few ulps of slack so that values printed with %.17g and read back stay inside.
+  const double eps_u = 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(d.u_max - d.u_min));
+  if (c.u < d.u_min - eps_u || c.u > d.u_max + eps_u) fail("u", c.u, d.u_min, d.u_max);
+  c.u = std::clamp(c.u, d.u_min, d.u_max);
+  if (d.v_periodic) {
+    const double period = d.v_max - d.v_min;
+    double v = std::fmod(c.v - d.v_min, period);
+    if (v <= 0) v += period;  // into (v_min, v_max]
+    c.v = d.v_min + v;
+  } else {
+    const double eps_v = 4 * std::numeric_limits<double>::epsilon() * std::max(1.0, std::abs(d.v_max - d.v_min));
+    if (c.v < d.v_min - eps_v || c.v > d.v_max + eps_v) fail("v", c.v, d.v_min, d.v_max);
+    c.v = std::clamp(c.v, d.v_min, d.v_max);
+  }
+  return c;
+}
+
+}  // namespace strata

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages strata needs (as root, or with sudo). Idempotent:
+# does nothing when everything is present. STRATA_BENCH_DEPS=1 adds the packages
+# that only the benchmarks' comparisons need (Open3D, KDL).
+set -euo pipefail
+packages=(cmake g++ make pkg-config git
+  libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libembree-dev libtbb-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libqhull-dev
+  gnuplot-nox)
+if [ "${STRATA_BENCH_DEPS:-0}" = 1 ]; then
+  packages+=(libopen3d-dev liborocos-kdl-dev)
+fi
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  exit 0
+fi
+echo "setup: installing ${missing[*]}" >&2
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo=sudo
+$sudo apt-get update -qq
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null

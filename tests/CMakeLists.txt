@@ -1,0 +1,40 @@
+# One GoogleTest executable per module folder (tests/<module>/*.cpp), registered with CTest.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(strata_add_test_suite folder)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
+  if(NOT sources)
+    return()
+  endif()
+  set(target strata_${folder}_tests)
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${target} PRIVATE
+    STRATA_MESH_DIR="${STRATA_MESH_DIR}"
+    STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    STRATA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${folder})
+endfunction()
+
+strata_add_test_suite(geometry LIBS strata::geometry CGAL::CGAL embree TBB::tbb)
+strata_add_test_suite(fictitious LIBS strata::fictitious)
+strata_add_test_suite(kinematics LIBS strata::kinematics)
+strata_add_test_suite(planner LIBS strata::planner)
+if(STRATA_BUILD_APP)
+  strata_add_test_suite(cli LIBS strata::planner)
+  if(TARGET strata_cli_tests)
+    add_dependencies(strata_cli_tests strata)
+    target_compile_definitions(strata_cli_tests PRIVATE STRATA_EXE="$<TARGET_FILE:strata>")
+  endif()
+endif()
+
+# The installed package works for another project: install into the build tree,
+# then configure and build tests/consumer against it.
+add_test(NAME consumer_find_package
+  COMMAND ${CMAKE_COMMAND}
+    -DSTRATA_BINARY_DIR=${PROJECT_BINARY_DIR}
+    -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+set_tests_properties(consumer_find_package PROPERTIES LABELS install TIMEOUT 600)
