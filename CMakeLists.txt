@@ -27,6 +27,8 @@ find_package(CGAL REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+include(StrataData)
+
 add_subdirectory(geometry)
 add_subdirectory(fictitious)
 add_subdirectory(kinematics)
@@ -35,7 +37,6 @@ if(STRATA_BUILD_APP)
   add_subdirectory(app)
 endif()
 
-include(StrataData)
 if(STRATA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

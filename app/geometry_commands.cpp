@@ -1,0 +1,77 @@
+// strata project / strata lift: tables of points in, tables of (u, v, z) out, and back.
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "output.hpp"
+#include "strata/geometry/error.hpp"
+#include "strata/geometry/object.hpp"
+#include "strata/geometry/point_io.hpp"
+
+namespace strata::app {
+namespace {
+
+struct GeometryOptions {
+  std::string object, input, out = "-", mode = "closest";
+};
+
+ProjectionMode parse_mode(const std::string& mode) {
+  if (mode == "closest") return ProjectionMode::closest;
+  if (mode == "smooth") return ProjectionMode::smooth;
+  throw Error("--mode must be 'closest' or 'smooth', not '" + mode + "'");
+}
+
+std::vector<Vec3> read_input(const std::string& path) {
+  if (path == "-") return read_triples(std::cin, "<stdin>");
+  std::ifstream in(path);
+  if (!in) throw Error("cannot open " + path + ": " + std::strerror(errno));
+  return read_triples(in, path);
+}
+
+void add_common(CLI::App& cmd, GeometryOptions& o, const char* input_flag, const char* input_help) {
+  cmd.add_option("--object", o.object, "egg | sphere[:R] | ellipsoid:A,B,C | peanut | mesh file (OFF, OBJ, PLY, STL)")->required();
+  cmd.add_option(input_flag, o.input, input_help)->required();
+  cmd.add_option("--out", o.out, "output CSV file, - for standard output")->capture_default_str();
+  cmd.add_option("--mode", o.mode, "closest | smooth")->capture_default_str();
+}
+
+}  // namespace
+
+void add_project_command(CLI::App& app) {
+  auto o = std::make_shared<GeometryOptions>();
+  CLI::App* cmd = app.add_subcommand("project", "project points onto an object: (u, v, z), foot point, normal, face");
+  add_common(*cmd, *o, "--points", "points file (x y z per line), - for standard input");
+  cmd->callback([o] {
+    const ProjectionMode mode = parse_mode(o->mode);
+    const std::vector<Vec3> points = read_input(o->input);  // all input is checked before any work
+    const std::unique_ptr<Object> object = make_object(o->object);
+    const std::vector<Projection> rows = object->project_all(points, mode);
+    write_atomically(o->out, [&](std::ostream& out) { write_projection_csv(out, rows); });
+  });
+}
+
+void add_lift_command(CLI::App& app) {
+  auto o = std::make_shared<GeometryOptions>();
+  CLI::App* cmd = app.add_subcommand("lift", "lift (u, v, z) coordinates to points above the surface");
+  add_common(*cmd, *o, "--coords", "coordinates file (u v z per line), - for standard input");
+  cmd->callback([o] {
+    const ProjectionMode mode = parse_mode(o->mode);
+    const std::vector<Vec3> coords = read_input(o->input);
+    const std::unique_ptr<Object> object = make_object(o->object);
+    std::vector<Lifted> rows;
+    rows.reserve(coords.size());
+    for (std::size_t i = 0; i < coords.size(); ++i) {
+      try {
+        rows.push_back(object->lift({coords[i].x(), coords[i].y(), coords[i].z()}, mode));
+      } catch (const Error& e) {
+        throw Error(o->input + ": row " + std::to_string(i + 1) + ": " + e.what());
+      }
+    }
+    write_atomically(o->out, [&](std::ostream& out) { write_lift_csv(out, rows); });
+  });
+}
+
+}  // namespace strata::app

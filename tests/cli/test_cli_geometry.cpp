@@ -1,0 +1,136 @@
+// strata project / lift end to end: output format, round trips, and every error path.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "cli_support.hpp"
+
+namespace strata::test {
+namespace {
+
+std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> fields;
+    std::string field;
+    std::istringstream ls(line);
+    while (std::getline(ls, field, ',')) fields.push_back(field);
+    if (!line.empty() && line.back() == ',') fields.push_back("");
+    rows.push_back(fields);
+  }
+  return rows;
+}
+
+const std::string kMeshDir = STRATA_MESH_DIR;
+
+TEST(CliGeometry, LiftThenProjectRoundTripsOnTheEgg) {
+  ScratchDir dir;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.4, 1.4), v(-3.1, 3.1), z(-0.05, 0.8);
+  std::ostringstream coords;
+  coords << "u v z\n# random coordinates inside the egg's reach\n";
+  std::vector<std::array<double, 3>> expected;
+  for (int i = 0; i < 50; ++i) {
+    expected.push_back({u(rng), v(rng), z(rng)});
+    coords.precision(17);
+    coords << expected.back()[0] << ", " << expected.back()[1] << "  " << expected.back()[2] << "\n";
+  }
+  spit(dir.path / "coords.txt", coords.str());
+  RunResult lift = run_strata("lift --object egg --coords coords.txt --out lifted.csv", dir.path);
+  ASSERT_EQ(lift.status, 0) << lift.err;
+  const auto lifted = parse_csv(slurp(dir.path / "lifted.csv"));
+  ASSERT_EQ(lifted.size(), expected.size() + 1);
+  EXPECT_EQ(lifted[0], (std::vector<std::string>{"x", "y", "z", "nx", "ny", "nz"}));
+  // The lift output's first three columns are points: feed them back (header line allowed).
+  std::ostringstream points;
+  for (const auto& row : lifted) points << row[0] << "," << row[1] << "," << row[2] << "\n";
+  spit(dir.path / "points.csv", points.str());
+  RunResult proj = run_strata("project --object egg --points points.csv", dir.path);
+  ASSERT_EQ(proj.status, 0) << proj.err;
+  const auto rows = parse_csv(proj.out);
+  ASSERT_EQ(rows.size(), expected.size() + 1);
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"u", "v", "z", "cx", "cy", "cz", "nx", "ny", "nz", "face"}));
+  for (std::size_t i = 0; i < expected.size(); ++i) {
+    ASSERT_EQ(rows[i + 1].size(), 10u);
+    EXPECT_NEAR(std::stod(rows[i + 1][0]), expected[i][0], 1e-10);
+    EXPECT_NEAR(std::remainder(std::stod(rows[i + 1][1]) - expected[i][1], 2 * M_PI), 0.0, 1e-10);
+    EXPECT_NEAR(std::stod(rows[i + 1][2]), expected[i][2], 1e-10);
+    EXPECT_EQ(rows[i + 1][9], "-1");
+  }
+}
+
+TEST(CliGeometry, StandardInputAndOutput) {
+  ScratchDir dir;
+  spit(dir.path / "p.txt", "2 0 0\n");
+  RunResult r = run_strata("project --object sphere:1.5 --points - < p.txt", dir.path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_NEAR(std::stod(rows[1][2]), 0.5, 1e-15);  // z = |p| - R
+  EXPECT_NEAR(std::stod(rows[1][3]), 1.5, 1e-15);  // foot point x
+}
+
+TEST(CliGeometry, MeshWithoutChartProjectsWithEmptyUV) {
+  ScratchDir dir;
+  spit(dir.path / "p.txt", "0 0 0\n0.3 0.1 0.2\n");
+  RunResult r = run_strata("project --object '" + kMeshDir + "/elephant.off' --points p.txt", dir.path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto rows = parse_csv(r.out);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[1][0], "");
+  EXPECT_EQ(rows[1][1], "");
+  EXPECT_GE(std::stoi(rows[1][9]), 0);
+  // lift and smooth mode need a chart: refused with a message that says what to supply.
+  spit(dir.path / "c.txt", "0 0 0.1\n");
+  RunResult lift = run_strata("lift --object '" + kMeshDir + "/elephant.off' --coords c.txt", dir.path);
+  EXPECT_EQ(lift.status, 2);
+  EXPECT_NE(lift.err.find("chart"), std::string::npos) << lift.err;
+  EXPECT_EQ(count_lines(lift.err), 1) << lift.err;
+  RunResult smooth = run_strata("project --mode smooth --object '" + kMeshDir + "/elephant.off' --points p.txt", dir.path);
+  EXPECT_EQ(smooth.status, 2);
+  EXPECT_NE(smooth.err.find("chart"), std::string::npos) << smooth.err;
+}
+
+struct BadCase {
+  std::string name, input, args, expect_in_message;
+};
+
+class CliErrors : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(CliErrors, OneLineStatusTwoAndNoPartialOutput) {
+  const BadCase& c = GetParam();
+  ScratchDir dir;
+  spit(dir.path / "in.txt", c.input);
+  spit(dir.path / "keep.csv", "previous contents\n");
+  RunResult r = run_strata(c.args + " --out keep.csv", dir.path);
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("strata: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find(c.expect_in_message), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir.path / "keep.csv"), "previous contents\n");  // untouched
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path))  // no temporary left behind
+    EXPECT_EQ(entry.path().string().find(".tmp-"), std::string::npos) << entry.path();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliErrors,
+    ::testing::Values(
+        BadCase{"missing_points", "", "project --object egg --points nowhere.txt", "nowhere.txt"},
+        BadCase{"unknown_spec", "1 2 3\n", "project --object teapot:3 --points in.txt", "teapot"},
+        BadCase{"bad_number", "x y z\n1 2 3\n4 5 six\n", "project --object egg --points in.txt", "in.txt:3"},
+        BadCase{"non_finite", "1 2 3\n1 nan 3\n", "project --object egg --points in.txt", "in.txt:2"},
+        BadCase{"overflow", "1 2 1e999\n", "project --object egg --points in.txt", "1e999"},
+        BadCase{"two_numbers", "1 2\n", "project --object egg --points in.txt", "expected 3 numbers"},
+        BadCase{"bad_mode", "1 2 3\n", "project --object egg --points in.txt --mode fancy", "--mode"},
+        BadCase{"outside_chart", "0 0 0\n2.0 0 0\n", "lift --object egg --coords in.txt", "row 2"},
+        BadCase{"bad_sphere_radius", "1 2 3\n", "project --object sphere:-1 --points in.txt", "sphere"},
+        BadCase{"missing_mesh", "1 2 3\n", "project --object missing.off --points in.txt", "missing.off"},
+        BadCase{"not_a_mesh", "1 2 3\n", "project --object in.txt --points in.txt", "in.txt"}),
+    [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace strata::test
