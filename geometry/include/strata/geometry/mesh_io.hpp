@@ -19,13 +19,16 @@ struct MeshReport {
   std::size_t non_manifold_edges = 0;     ///< edges with more than two incident faces
   std::size_t non_manifold_vertices = 0;  ///< vertices whose faces form more than one fan
   std::size_t self_intersecting_pairs = 0;///< pairs of faces that intersect other than at shared features
-  std::size_t components = 0;             ///< connected components
-  int genus = -1;                         ///< from Euler characteristic, -1 unless closed and manifold
+  std::size_t misoriented_edges = 0;      ///< manifold edges traversed in the same direction by both faces
+  std::size_t components = 0;             ///< connected components (through edges)
+  int genus = -1;                         ///< from Euler characteristic (sum over components), -1 unless closed, manifold, oriented
   bool closed() const { return border_edges == 0; }
   bool manifold() const { return non_manifold_edges == 0 && non_manifold_vertices == 0; }
   bool self_intersecting() const { return self_intersecting_pairs > 0; }
-  /// Closed, manifold, no degenerate face, no self-intersection: the exact side test applies.
-  bool clean() const { return closed() && manifold() && degenerate_faces == 0 && !self_intersecting(); }
+  /// Closed, manifold, consistently oriented, no degenerate face, no self-intersection: the exact side test applies.
+  bool clean() const {
+    return closed() && manifold() && misoriented_edges == 0 && degenerate_faces == 0 && !self_intersecting();
+  }
   /// One line: "52000 triangles, 26002 vertices, closed, manifold, genus 0, 1 component".
   std::string summary() const;
 };

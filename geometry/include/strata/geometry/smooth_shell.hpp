@@ -1,0 +1,66 @@
+#pragma once
+// The smooth shell map of a triangle mesh ("smooth" mode, docs/smooth-shell.md):
+// lift (face, b, z) -> x = sum_k b_k (v_k + z n_k) with unit angle-weighted vertex
+// normals n_k, and its exact inverse inside a computed shell |z| <= thickness().
+// Unlike the closest-point map, a point at constant z moves continuously across edges.
+#include <memory>
+#include <vector>
+
+#include "strata/geometry/mesh.hpp"
+
+namespace strata {
+
+class SmoothShell {
+ public:
+  /// A point of the shell: face, barycentric coordinates in it (sum 1), height z.
+  struct Point {
+    int face = -1;
+    Vec3 barycentric = Vec3::Zero();
+    double z = 0;
+  };
+
+  /// Computes vertex normals, the shell thickness and the search structure.
+  /// Throws strata::Error for an empty mesh, bad indices, non-finite vertices, or a
+  /// vertex without normal; folds are repaired or reported (folded_faces()).
+  explicit SmoothShell(const TriangleMesh& mesh);
+  ~SmoothShell();
+  SmoothShell(SmoothShell&&) noexcept;
+  SmoothShell& operator=(SmoothShell&&) noexcept;
+
+  /// x = sum_k b_k (v_k + z n_k); normal = normalised sum_k b_k n_k. Defined for any z,
+  /// invertible by project() for |z| <= thickness(). Throws for a bad face or barycentric.
+  Lifted lift(int face, const Vec3& barycentric, double z) const;
+  /// The unique (face, b, z) with lift(face, b, z) == p and |z| <= thickness(); on shared
+  /// edges/vertices the face with the most interior b (then the smallest index).
+  /// Throws strata::Error if p is outside the shell (message gives thickness and distance).
+  Point project(const Vec3& p) const;
+  /// Same result as project(p), found by walking from previous (fast for trajectories).
+  Point project_near(const Vec3& p, const Point& previous) const;
+
+  /// Shell half-thickness within which lift/project are mutually inverse (see docs).
+  double thickness() const;
+  /// Unit angle-weighted vertex normals, one per mesh vertex.
+  const std::vector<Vec3>& vertex_normals() const;
+  /// The two bounds thickness() is built from, before the safety factors (for reports).
+  double jacobian_limit() const;  ///< smallest |z| at which some offset prism's Jacobian vanishes
+  double overlap_limit() const;   ///< smallest |z| at which prisms of faces sharing no vertex may touch
+  /// Pairs of faces sharing no vertex that intersect or come closer than 1 % of their
+  /// shortest edge (self-intersecting meshes): left out of the overlap bound, so the map
+  /// is not guaranteed to be a bijection near them.
+  long intersecting_pairs() const;
+  /// The faces of those pairs, ascending.
+  const std::vector<int>& defect_faces() const;
+  /// Faces with a corner whose vertex normal is at >= 90 degrees to the face even after
+  /// repair (the mesh folds there): lift works, project never returns them, and the
+  /// bijection is not guaranteed within their one-ring.
+  const std::vector<int>& folded_faces() const;
+  /// Unsigned Euclidean distance from p to the mesh (used in the outside-shell error).
+  double distance(const Vec3& p) const;
+  const TriangleMesh& mesh() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace strata

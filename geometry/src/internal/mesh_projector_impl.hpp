@@ -1,0 +1,145 @@
+#pragma once
+// Private state of MeshProjector, shared by the mesh_projector*.cpp files.
+#include <embree3/rtcore.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "closest_point_triangle.hpp"
+#include "strata/geometry/mesh_projector.hpp"
+
+namespace strata {
+
+namespace detail {
+
+/// One face evaluated exactly: squared distance, foot point and feature.
+struct Candidate {
+  double d2 = std::numeric_limits<double>::infinity();
+  int face = -1;
+  TrianglePoint tp{Vec3::Zero(), Vec3::Zero(), Feature::face};
+};
+
+/// Per-face data for the cheap lower bound used before the exact distance:
+/// plane distance combined with the in-plane distance to the face's bounding circle.
+struct FaceBound {
+  Vec3 center;   ///< centroid, in the face plane
+  Vec3 normal;   ///< unit normal (zero for a degenerate face: bound falls back to the sphere)
+  double radius; ///< max distance from center to a vertex
+};
+
+/// Node of the winding-number hierarchy (clusters of faces with a dipole far field).
+struct WindingNode {
+  Vec3 lo, hi;       ///< bounds
+  Vec3 center;       ///< area-weighted centroid
+  Vec3 dipole;       ///< sum of area * unit normal (vector area)
+  double radius;     ///< max distance from center to a vertex in the cluster
+  int left = -1, right = -1;  ///< children, -1 for a leaf
+  int begin = 0, end = 0;     ///< leaf: range in WindingTree::order
+};
+
+/// Node of the double-precision face BVH used by the exact queries (boxes are exact: built
+/// from the double vertex coordinates, so box distance <= face distance up to rounding).
+struct BvhNode {
+  Vec3 lo, hi;
+  int first = 0;  ///< leaf: first index in Impl::bvh_faces; inner: index of the left child (right = left + 1)
+  int count = 0;  ///< leaf: number of faces (> 0); inner: 0
+};
+
+struct WindingTree {
+  std::vector<WindingNode> nodes;
+  std::vector<int> order;  ///< face indices, leaves hold contiguous ranges
+};
+
+}  // namespace detail
+
+struct MeshProjector::Impl {
+  TriangleMesh mesh;
+  MeshReport report;
+  SignRule rule = SignRule::winding_number;
+  Box3 box;
+  double diag = 0;
+  double tie_tol = 0;  ///< faces closer than best + tie_tol are ties (smallest index wins)
+
+  // Faces are stored internally in Morton order of their centroids, so that one query touches
+  // nearby memory; orig_of / int_of translate to and from the caller's face indices.
+  std::vector<std::array<int, 3>> faces;          ///< internal order
+  std::vector<int> orig_of, int_of;
+  std::vector<std::array<Vec3, 3>> tri;          ///< vertex positions per face (locality)
+  std::vector<detail::FaceBound> bound;
+  std::vector<int> vf_start, vf_faces;            ///< vertex -> incident faces (CSR)
+
+  // Sign: angle-weighted pseudo-normals (Baerentzen & Aanaes 2005), unit length.
+  std::vector<Vec3> face_normal, vertex_normal;
+  std::vector<std::array<Vec3, 3>> edge_normal;   ///< edge k of face f = (faces[f][k], faces[f][k+1])
+  detail::WindingTree winding;
+
+  // Embree: float copy of the mesh relative to box centre (better float precision).
+  RTCDevice device = nullptr;
+  RTCScene scene = nullptr;
+  Vec3 origin = Vec3::Zero();
+
+  // Sparse grid of nearest faces for the initial radius.
+  Vec3 grid_lo = Vec3::Zero(), grid_cell = Vec3::Ones();
+  std::array<int, 3> grid_dims{1, 1, 1};
+  std::vector<int> grid_face;
+
+  // Double-precision BVH over faces (internal indices), small leaves.
+  std::vector<detail::BvhNode> bvh;
+  std::vector<int> bvh_faces;
+
+  std::uint64_t id = 0;  ///< unique per projector: keys the per-thread coherence cache
+
+  ~Impl();
+
+  /// Exact evaluation of face f.
+  detail::Candidate evaluate(const Vec3& p, int f) const {
+    const auto& t = tri[f];
+    detail::Candidate c;
+    c.face = f;
+    c.tp = detail::closest_point_on_triangle(p, t[0], t[1], t[2]);
+    c.d2 = (p - c.tp.point).squaredNorm();
+    return c;
+  }
+
+  /// Cheap lower bound of the distance from p to face f: plane distance combined with the
+  /// in-plane distance to the face's bounding disc.
+  double lower_bound(const Vec3& p, int f) const {
+    const auto& b = bound[f];
+    const Vec3 w = p - b.center;
+    const double h = b.normal.dot(w);
+    const double q2 = std::max(0.0, w.squaredNorm() - h * h);
+    if (q2 <= b.radius * b.radius) return std::abs(h);
+    const double q = std::sqrt(q2) - b.radius;
+    return std::sqrt(h * h + q * q);
+  }
+
+  void build_embree();
+  void build_bvh();
+  /// Same contract as embree_query, by a depth-first traversal of the double BVH (near child first).
+  void bvh_query(const Vec3& p, double radius, std::vector<detail::Candidate>& near) const;
+  void build_grid();
+  void build_sign();
+  /// Local descent over faces sharing the closest feature, from face start.
+  detail::Candidate descend(const Vec3& p, detail::Candidate cur) const;
+  /// Nearest face of the grid cell of p (an upper bound for the distance).
+  int grid_guess(const Vec3& p) const;
+  /// Exact global closest point given an upper bound (the candidate from descent).
+  MeshPoint query(const Vec3& p, const detail::Candidate& start) const;
+  /// Exact minimum over all faces within radius of p, with the tie rule; start must be one of them.
+  void embree_query(const Vec3& p, double radius, std::vector<detail::Candidate>& near) const;
+  /// Every face within radius of p with its exact distance (unsorted).
+  void embree_collect(const Vec3& p, double radius, std::vector<std::pair<double, int>>& out) const;
+  /// Tie rule over candidates (all faces within best + tie_tol must be present): chosen face and tie count.
+  MeshPoint choose(const Vec3& p, const std::vector<detail::Candidate>& near) const;
+  /// closest_near: certified reuse of the faces around an earlier query (see mesh_projector_near.cpp).
+  MeshPoint coherent(const Vec3& p, const MeshPoint& previous) const;
+  /// Turns the chosen candidate into a MeshPoint (normal, sign).
+  MeshPoint finish(const Vec3& p, const detail::Candidate& c, int ties) const;
+  Vec3 pseudo_normal(const detail::Candidate& c) const;
+  double winding_number(const Vec3& p) const;
+};
+
+}  // namespace strata

@@ -1,0 +1,299 @@
+// MeshChart: per-corner (u, v), the bijectivity check, and locate() through a 2-D BVH.
+#include "strata/geometry/mesh_chart.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "mesh_chart_bvh.hpp"
+#include "strata/geometry/error.hpp"
+
+namespace strata {
+
+namespace {
+
+using Tri = std::array<Vec2, 3>;
+
+double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+double signed_area(const Tri& t) { return 0.5 * cross2(t[1] - t[0], t[2] - t[0]); }
+double longest_edge(const Tri& t) {
+  return std::max({(t[1] - t[0]).norm(), (t[2] - t[1]).norm(), (t[0] - t[2]).norm()});
+}
+
+// A triangle is numerically degenerate when its area is below what rounding of its
+// corner coordinates can produce (relative 1e-14 of its longest edge squared).
+bool degenerate(const Tri& t) {
+  const double l = longest_edge(t);
+  return !(std::abs(signed_area(t)) > 1e-14 * l * l);
+}
+
+Tri shifted(const Tri& t, double dv) {
+  Tri s = t;
+  for (Vec2& p : s) p.y() += dv;
+  return s;
+}
+
+// Separating-axis test: interiors overlap by more than tol along every edge normal.
+bool interiors_overlap(const Tri& a, const Tri& b, double tol) {
+  for (const Tri* t : {&a, &b}) {
+    for (int e = 0; e < 3; ++e) {
+      const Vec2 d = (*t)[(e + 1) % 3] - (*t)[e];
+      const double len = d.norm();
+      if (len == 0) continue;
+      const Vec2 n(-d.y() / len, d.x() / len);
+      double amin = std::numeric_limits<double>::infinity(), amax = -amin, bmin = amin, bmax = -amin;
+      for (const Vec2& p : a) {
+        const double s = n.dot(p - (*t)[e]);
+        amin = std::min(amin, s);
+        amax = std::max(amax, s);
+      }
+      for (const Vec2& p : b) {
+        const double s = n.dot(p - (*t)[e]);
+        bmin = std::min(bmin, s);
+        bmax = std::max(bmax, s);
+      }
+      if (std::min(amax, bmax) - std::max(amin, bmin) <= tol) return false;
+    }
+  }
+  return true;
+}
+
+// Barycentric coordinates of p in t (no clamping).
+Vec3 barycentric(const Tri& t, const Vec2& p) {
+  const Vec2 e1 = t[1] - t[0], e2 = t[2] - t[0], d = p - t[0];
+  const double det = cross2(e1, e2);
+  const double b1 = cross2(d, e2) / det, b2 = cross2(e1, d) / det;
+  return Vec3(1 - b1 - b2, b1, b2);
+}
+
+// Closest point of t to p: distance and its barycentric coordinates.
+std::pair<double, Vec3> closest_in_triangle(const Tri& t, const Vec2& p) {
+  const Vec3 b = barycentric(t, p);
+  if (std::isfinite(b.minCoeff()) && b.minCoeff() >= 0) return {0.0, b};
+  double best = std::numeric_limits<double>::infinity();
+  Vec3 best_b = Vec3(1, 0, 0);
+  for (int e = 0; e < 3; ++e) {
+    const Vec2 &a = t[e], &c = t[(e + 1) % 3];
+    const Vec2 d = c - a;
+    const double len2 = d.squaredNorm();
+    const double s = len2 > 0 ? std::clamp((p - a).dot(d) / len2, 0.0, 1.0) : 0.0;
+    const double dist = (a + s * d - p).norm();
+    if (dist < best) {
+      best = dist;
+      best_b = Vec3::Zero();
+      best_b[e] = 1 - s;
+      best_b[(e + 1) % 3] = s;
+    }
+  }
+  return {best, best_b};
+}
+
+}  // namespace
+
+ChartSource parse_chart_source(const std::string& name) {
+  if (name == "auto") return ChartSource::automatic;
+  if (name == "texture") return ChartSource::texture;
+  if (name == "radial") return ChartSource::radial;
+  if (name == "parameterization" || name == "parameterisation") return ChartSource::parameterization;
+  if (name == "none") return ChartSource::none;
+  throw Error("unknown chart source '" + name + "': expected auto, texture, radial, parameterization or none");
+}
+
+const char* chart_source_name(ChartSource source) {
+  switch (source) {
+    case ChartSource::automatic: return "auto";
+    case ChartSource::texture: return "texture";
+    case ChartSource::radial: return "radial";
+    case ChartSource::parameterization: return "parameterization";
+    case ChartSource::none: return "none";
+  }
+  return "none";
+}
+
+std::string ChartCheck::summary() const {
+  std::ostringstream s;
+  const char* sep = "";
+  if (degenerate) {
+    s << degenerate << " degenerate uv triangle" << (degenerate > 1 ? "s" : "");
+    sep = ", ";
+  }
+  if (flipped) {
+    s << sep << flipped << " flipped uv triangle" << (flipped > 1 ? "s" : "");
+    sep = ", ";
+  }
+  if (overlapping_pairs) s << sep << overlapping_pairs << " overlapping pair" << (overlapping_pairs > 1 ? "s" : "");
+  if (ok()) return "bijective";
+  if (first_bad_face >= 0) {
+    s << " (e.g. face " << first_bad_face;
+    if (second_bad_face >= 0) s << " and " << second_bad_face;
+    s << ")";
+  }
+  return s.str();
+}
+
+ChartCheck MeshChart::check(const std::vector<Tri>& uv, const ChartDomain& domain) {
+  ChartCheck out;
+  double total = 0;
+  for (const Tri& t : uv) total += signed_area(t);
+  const double orient = total >= 0 ? 1.0 : -1.0;
+  auto note = [&](int a, int b) {
+    if (out.first_bad_face < 0) {
+      out.first_bad_face = a;
+      out.second_bad_face = b;
+    }
+  };
+  for (std::size_t f = 0; f < uv.size(); ++f) {
+    if (!std::isfinite(uv[f][0].sum() + uv[f][1].sum() + uv[f][2].sum()) || degenerate(uv[f])) {
+      ++out.degenerate;
+      note(static_cast<int>(f), -1);
+    } else if (signed_area(uv[f]) * orient < 0) {
+      ++out.flipped;
+      note(static_cast<int>(f), -1);
+    }
+  }
+  if (!out.ok()) return out;  // overlaps are meaningless once triangles are flipped
+
+  detail::UvBvh bvh;
+  bvh.build(uv);
+  const double period = domain.v_max - domain.v_min;
+  const detail::Box2 all = bvh.bounds();
+  const double scale = std::max((all.hi - all.lo).maxCoeff(), 1e-300);
+  std::vector<double> shifts{0.0};
+  if (domain.v_periodic) shifts = {0.0, -period, period};
+  for (std::size_t f = 0; f < uv.size(); ++f) {
+    for (double dv : shifts) {
+      const Tri tf = shifted(uv[f], dv);
+      detail::Box2 box;
+      for (const Vec2& p : tf) box.add(p);
+      bvh.for_each_overlapping(box, [&](int g) {
+        // Each unshifted pair once (g > f); shifted copies against everything, itself included.
+        if (dv == 0 && g <= static_cast<int>(f)) return;
+        if (dv != 0 && g < static_cast<int>(f)) return;
+        const double tol = std::max(1e-9 * std::min(longest_edge(uv[f]), longest_edge(uv[g])), 1e-15 * scale);
+        if (interiors_overlap(tf, uv[g], tol)) {
+          ++out.overlapping_pairs;
+          note(static_cast<int>(f), g);
+        }
+      });
+    }
+  }
+  return out;
+}
+
+struct MeshChart::Impl {
+  std::vector<Tri> uv;
+  ChartDomain domain;
+  int orientation = 1;
+  double covered_area = 0;
+  detail::UvBvh bvh;
+};
+
+MeshChart::MeshChart(std::vector<Tri> corner_uv, const ChartDomain& domain, const std::string& label)
+    : impl_(std::make_unique<Impl>()) {
+  require(!corner_uv.empty(), label + ": a (u, v) chart needs at least one face");
+  require(domain.u_max > domain.u_min && domain.v_max > domain.v_min,
+          label + ": chart domain must have u_max > u_min and v_max > v_min");
+  const ChartCheck c = check(corner_uv, domain);
+  if (!c.ok()) throw Error(label + ": (u, v) chart is not bijective: " + c.summary());
+  impl_->domain = domain;
+  double total = 0;
+  for (const Tri& t : corner_uv) {
+    total += signed_area(t);
+    impl_->covered_area += std::abs(signed_area(t));
+  }
+  impl_->orientation = total >= 0 ? 1 : -1;
+  impl_->bvh.build(corner_uv);
+  impl_->uv = std::move(corner_uv);
+}
+
+namespace {
+const TriangleMesh& require_uv(const TriangleMesh& mesh, const std::string& label) {
+  require(mesh.has_uv() && mesh.uv_domain.has_value(),
+          label + ": mesh has no texture coordinates (u, v) to build a chart from");
+  require(mesh.corner_uv.size() == mesh.faces.size(),
+          label + ": mesh has " + std::to_string(mesh.corner_uv.size()) + " corner (u, v) triples for " +
+              std::to_string(mesh.faces.size()) + " faces");
+  return mesh;
+}
+}  // namespace
+
+MeshChart::MeshChart(const TriangleMesh& mesh, const std::string& label)
+    : MeshChart(require_uv(mesh, label).corner_uv, *mesh.uv_domain, label) {}
+
+MeshChart::~MeshChart() = default;
+MeshChart::MeshChart(MeshChart&&) noexcept = default;
+MeshChart& MeshChart::operator=(MeshChart&&) noexcept = default;
+
+const ChartDomain& MeshChart::domain() const { return impl_->domain; }
+std::size_t MeshChart::faces() const { return impl_->uv.size(); }
+const std::vector<Tri>& MeshChart::corner_uv() const { return impl_->uv; }
+int MeshChart::orientation() const { return impl_->orientation; }
+double MeshChart::covered_area() const { return impl_->covered_area; }
+
+Vec2 MeshChart::uv(int face, const Vec3& b) const {
+  require(face >= 0 && face < static_cast<int>(impl_->uv.size()),
+          "face " + std::to_string(face) + " is not a face of the chart (" + std::to_string(impl_->uv.size()) +
+              " faces)");
+  const Tri& t = impl_->uv[face];
+  Vec2 p = b[0] * t[0] + b[1] * t[1] + b[2] * t[2];
+  const ChartDomain& d = impl_->domain;
+  if (d.v_periodic) {
+    const double period = d.v_max - d.v_min;
+    double v = std::fmod(p.y() - d.v_min, period);
+    if (v <= 0) v += period;  // into (v_min, v_max]
+    p.y() = d.v_min + v;
+  }
+  return p;
+}
+
+ChartLocation MeshChart::locate(double u, double v) const {
+  require(std::isfinite(u) && std::isfinite(v), "chart coordinates (u, v) must be finite numbers");
+  const ChartDomain& d = impl_->domain;
+  const double period = d.v_max - d.v_min;
+  std::vector<double> candidates{v};
+  if (d.v_periodic) candidates = {v, v - period, v + period};
+
+  // Inside: the uv triangle that holds (u, v) most deeply (largest smallest barycentric coordinate),
+  // which makes the choice on shared edges deterministic.
+  ChartLocation best;
+  double best_min = -std::numeric_limits<double>::infinity();
+  constexpr double kInsideTol = 1e-12;  // barycentric slack for points on edges
+  for (double vq : candidates) {
+    const Vec2 q(u, vq);
+    impl_->bvh.for_each_containing(q, 1e-14 * std::max(1.0, std::abs(vq)), [&](int f) {
+      const Vec3 b = barycentric(impl_->uv[f], q);
+      const double m = b.minCoeff();
+      if (std::isfinite(m) && m >= -kInsideTol && m > best_min) {
+        best_min = m;
+        best.face = f;
+        best.barycentric = b;
+      }
+    });
+  }
+  if (best.face >= 0) {
+    if (best_min < 0) {
+      // On an edge within rounding: clamp the tiny negative coordinate, keep the sum 1.
+      best.barycentric = best.barycentric.cwiseMax(0.0);
+      best.barycentric /= best.barycentric.sum();
+    }
+    return best;
+  }
+
+  // Outside every uv triangle (pole caps, gaps between pole faces, beyond a disk border):
+  // the nearest point of the nearest uv triangle.
+  best.uv_distance = std::numeric_limits<double>::infinity();
+  for (double vq : candidates) {
+    const Vec2 q(u, vq);
+    impl_->bvh.nearest(q, [&](int f) {
+      auto [dist, b] = closest_in_triangle(impl_->uv[f], q);
+      if (dist < best.uv_distance) {
+        best.uv_distance = dist;
+        best.face = f;
+        best.barycentric = b;
+      }
+      return best.uv_distance;
+    });
+  }
+  return best;
+}
+
+}  // namespace strata

@@ -1,0 +1,97 @@
+// Which chart a mesh gets: texture coordinates, else radial, else a disk parameterisation, else none.
+#include "strata/geometry/error.hpp"
+#include "strata/geometry/mesh_chart.hpp"
+
+namespace strata {
+
+namespace {
+
+constexpr const char* kSupply = "supply an OBJ with texture coordinates (vt) or a genus-0 mesh";
+
+// What is topologically wrong, for the "no chart" message ("genus 3 mesh", "open mesh (12 border edges)").
+std::string topology_problem(const MeshReport& r) {
+  if (!r.manifold()) return "non-manifold mesh";
+  if (r.components > 1) return "mesh with " + std::to_string(r.components) + " connected components";
+  if (r.genus > 0) return "genus " + std::to_string(r.genus) + " mesh";
+  return {};
+}
+
+std::optional<MeshChart> try_build(const ChartAttempt& a, const std::string& label, std::string& why) {
+  if (!a.ok) {
+    why = a.reason;
+    return std::nullopt;
+  }
+  try {
+    return MeshChart(a.corner_uv, a.domain, label);
+  } catch (const Error& e) {
+    why = e.what();
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, ChartSource request,
+                         const std::string& label) {
+  ChartChoice out;
+  std::string why;
+  auto explicit_failure = [&](const char* what) {
+    throw Error(label + ": no " + std::string(what) + " (u, v) chart: " + why);
+  };
+
+  if (request == ChartSource::none) {
+    out.reason = label + ": the (u, v) chart was turned off (chart source none)";
+    return out;
+  }
+  if (request == ChartSource::texture || request == ChartSource::automatic) {
+    if (mesh.has_uv() && mesh.uv_domain) {
+      try {
+        out.chart.emplace(mesh, label);
+        out.source = ChartSource::texture;
+        return out;
+      } catch (const Error& e) {
+        why = e.what();
+      }
+    } else {
+      why = "the file has no texture coordinates (vt)";
+    }
+    if (request == ChartSource::texture) explicit_failure("texture");
+  }
+  std::string why_texture = why;
+  if (request == ChartSource::radial || request == ChartSource::automatic) {
+    out.chart = try_build(radial_chart(mesh, report), label, why);
+    if (out.chart) {
+      out.source = ChartSource::radial;
+      return out;
+    }
+    if (request == ChartSource::radial) explicit_failure("radial");
+  }
+  std::string why_radial = why;
+  if (request == ChartSource::parameterization || request == ChartSource::automatic) {
+    out.chart = try_build(parameterization_chart(mesh, report), label, why);
+    if (out.chart) {
+      out.source = ChartSource::parameterization;
+      return out;
+    }
+    if (request == ChartSource::parameterization) explicit_failure("parameterization");
+  }
+  // automatic, nothing worked: say what is wrong and what to supply.
+  const std::string topo = topology_problem(report);
+  if (!topo.empty()) {
+    out.reason = label + ": " + topo + " has no (u, v) chart; " + kSupply;
+  } else if (!report.closed()) {
+    constexpr const char* kSupplyOpen =
+        "supply an OBJ with texture coordinates (vt), a closed genus-0 mesh or a mesh with a single border";
+    if (why.rfind("open mesh with", 0) == 0)
+      out.reason = label + ": " + why + " has no (u, v) chart; " + kSupplyOpen;
+    else
+      out.reason = label + ": open mesh (" + std::to_string(report.border_edges) +
+                   " border edges) has no (u, v) chart: " + why + "; " + kSupplyOpen;
+  } else {
+    out.reason = label + ": mesh has no (u, v) chart (not star-shaped: " + why_radial +
+                 "; disk parameterisation: " + why + "); supply an OBJ with texture coordinates (vt)";
+  }
+  return out;
+}
+
+}  // namespace strata

@@ -1,0 +1,225 @@
+// MeshObject: MeshProjector (closest mode) + MeshChart + SmoothShell (smooth mode) as a strata::Object.
+#include "strata/geometry/mesh_object.hpp"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "strata/geometry/error.hpp"
+#include "strata/geometry/mesh_projector.hpp"
+#include "strata/geometry/smooth_shell.hpp"
+
+namespace strata {
+
+namespace {
+
+TriangleMesh transformed(TriangleMesh mesh, const MeshObjectOptions& o, const std::string& label, Vec3& offset) {
+  require(std::isfinite(o.scale) && o.scale > 0,
+          label + ": scale must be a positive finite number, got " + std::to_string(o.scale));
+  offset = Vec3::Zero();
+  if (o.recenter && !mesh.vertices.empty()) {
+    Box3 box;
+    for (const Vec3& p : mesh.vertices) {
+      box.lo = box.lo.cwiseMin(p);
+      box.hi = box.hi.cwiseMax(p);
+    }
+    offset = box.center();
+  }
+  if (o.recenter || o.scale != 1)
+    for (Vec3& p : mesh.vertices) p = o.scale * (p - offset);
+  return mesh;
+}
+
+// Closest-mode reach (see the header): an edge is convex or reflex if the far vertex of one
+// face lies clearly below or above the plane of the other.
+Reach closest_reach(const TriangleMesh& mesh, double diagonal) {
+  struct Side {
+    int face, opposite;
+  };
+  std::map<std::pair<int, int>, std::vector<Side>> edges;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.faces[f][k], b = mesh.faces[f][(k + 1) % 3];
+      edges[{std::min(a, b), std::max(a, b)}].push_back({f, mesh.faces[f][(k + 2) % 3]});
+    }
+  const double tol = 1e-12 * diagonal;
+  bool convex = false, reflex = false;
+  for (const auto& [key, sides] : edges) {
+    if (sides.size() == 1) continue;
+    if (sides.size() > 2) {  // non-manifold edge: both kinds of overlap are possible
+      convex = reflex = true;
+      break;
+    }
+    const auto& t = mesh.faces[sides[0].face];
+    const Vec3 a = mesh.vertices[t[0]];
+    const Vec3 n = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a);
+    if (n.norm() == 0) continue;
+    const double h = n.normalized().dot(mesh.vertices[sides[1].opposite] - a);
+    if (h < -tol) convex = true;
+    if (h > tol) reflex = true;
+    if (convex && reflex) break;
+  }
+  const double inf = std::numeric_limits<double>::infinity();
+  return Reach{convex ? 0.0 : inf, reflex ? 0.0 : inf};
+}
+
+}  // namespace
+
+struct MeshObject::Impl {
+  std::string label;
+  Vec3 offset = Vec3::Zero();
+  MeshProjector projector;
+  ChartChoice choice;
+  Reach closest_reach;
+  mutable std::once_flag shell_once;
+  mutable std::unique_ptr<SmoothShell> shell;
+
+  Impl(TriangleMesh mesh, const std::string& name, const MeshObjectOptions& o)
+      : label(name), projector(transformed(std::move(mesh), o, name, offset)) {
+    choice = choose_chart(projector.mesh(), projector.report(), o.chart, label);
+    closest_reach = strata::closest_reach(projector.mesh(), projector.bounds().diagonal());
+  }
+
+  const MeshChart& chart_or_throw() const {
+    if (!choice.chart) throw Error(choice.reason);
+    return *choice.chart;
+  }
+
+  Projection from_closest(const MeshPoint& m) const {
+    Projection r;
+    r.coords.z = m.signed_distance;
+    r.point = m.point;
+    r.normal = m.normal;
+    r.face = m.face;
+    r.barycentric = m.barycentric;
+    r.ties = m.ties;
+    if (choice.chart) {
+      const Vec2 uv = choice.chart->uv(m.face, m.barycentric);
+      r.coords.u = uv.x();
+      r.coords.v = uv.y();
+      r.has_uv = true;
+    }
+    return r;
+  }
+
+  Projection from_shell(const SmoothShell::Point& s) const {
+    const Lifted l = shell->lift(s.face, s.barycentric, s.z);
+    const Vec2 uv = choice.chart->uv(s.face, s.barycentric);
+    Projection r;
+    r.coords = {uv.x(), uv.y(), s.z};
+    r.has_uv = true;
+    r.point = l.surface_point;
+    r.normal = l.normal;
+    r.face = s.face;
+    r.barycentric = s.barycentric;
+    return r;
+  }
+};
+
+MeshObject::MeshObject(const std::string& path, const MeshObjectOptions& options)
+    : MeshObject(load_mesh(path), std::filesystem::path(path).filename().string(), options) {}
+
+MeshObject::MeshObject(TriangleMesh mesh, const std::string& label, const MeshObjectOptions& options)
+    : impl_(std::make_unique<Impl>(std::move(mesh), label, options)) {}
+
+MeshObject::~MeshObject() = default;
+
+std::string MeshObject::name() const {
+  std::ostringstream s;
+  s << "mesh " << impl_->label << " (" << impl_->projector.mesh().faces.size() << " triangles, "
+    << (impl_->choice.chart ? std::string("chart ") + chart_source_name(impl_->choice.source) : "no chart") << ")";
+  return s.str();
+}
+
+Box3 MeshObject::bounds() const { return impl_->projector.bounds(); }
+bool MeshObject::has_chart() const { return impl_->choice.chart.has_value(); }
+ChartDomain MeshObject::domain() const { return impl_->chart_or_throw().domain(); }
+
+const SmoothShell& MeshObject::smooth_shell() const {
+  std::call_once(impl_->shell_once,
+                 [this] { impl_->shell = std::make_unique<SmoothShell>(impl_->projector.mesh()); });
+  return *impl_->shell;
+}
+
+Projection MeshObject::project(const Vec3& p, ProjectionMode mode) const {
+  require(p.allFinite(), "point to project must have finite coordinates");
+  if (mode == ProjectionMode::closest) return impl_->from_closest(impl_->projector.closest(p));
+  impl_->chart_or_throw();
+  return impl_->from_shell(smooth_shell().project(p));
+}
+
+Projection MeshObject::project_near(const Vec3& p, const Projection& previous, ProjectionMode mode) const {
+  require(p.allFinite(), "point to project must have finite coordinates");
+  const int faces = static_cast<int>(impl_->projector.mesh().faces.size());
+  if (previous.face < 0 || previous.face >= faces) return project(p, mode);
+  if (mode == ProjectionMode::closest) {
+    MeshPoint m;
+    m.point = previous.point;
+    m.normal = previous.normal;
+    m.signed_distance = previous.coords.z;
+    m.face = previous.face;
+    m.barycentric = previous.barycentric;
+    m.ties = previous.ties;
+    return impl_->from_closest(impl_->projector.closest_near(p, m));
+  }
+  impl_->chart_or_throw();
+  SmoothShell::Point s;
+  s.face = previous.face;
+  s.barycentric = previous.barycentric;
+  s.z = previous.coords.z;
+  return impl_->from_shell(smooth_shell().project_near(p, s));
+}
+
+std::vector<Projection> MeshObject::project_all(const std::vector<Vec3>& points, ProjectionMode mode) const {
+  if (mode != ProjectionMode::closest) {
+    impl_->chart_or_throw();
+    smooth_shell();  // build (or fail) once, before the parallel loop
+    return Object::project_all(points, mode);
+  }
+  for (const Vec3& p : points) require(p.allFinite(), "point to project must have finite coordinates");
+  const std::vector<MeshPoint> m = impl_->projector.closest_all(points);
+  std::vector<Projection> out(m.size());
+  for (std::size_t i = 0; i < m.size(); ++i) out[i] = impl_->from_closest(m[i]);
+  return out;
+}
+
+Lifted MeshObject::lift(const SurfaceCoords& coords, ProjectionMode mode) const {
+  const MeshChart& chart = impl_->chart_or_throw();
+  const SurfaceCoords c = normalize_coords(chart.domain(), coords);
+  const ChartLocation loc = chart.locate(c.u, c.v);
+  if (mode == ProjectionMode::smooth) return smooth_shell().lift(loc.face, loc.barycentric, c.z);
+  const TriangleMesh& mesh = impl_->projector.mesh();
+  const auto& f = mesh.faces[loc.face];
+  const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &d = mesh.vertices[f[2]];
+  const Vec3 n = (b - a).cross(d - a);
+  require(n.norm() > 0, impl_->label + ": face " + std::to_string(loc.face) +
+                            " is degenerate (zero area); its normal, needed to lift, is undefined");
+  Lifted out;
+  out.surface_point = loc.barycentric[0] * a + loc.barycentric[1] * b + loc.barycentric[2] * d;
+  out.normal = n.normalized();
+  out.point = out.surface_point + c.z * out.normal;
+  out.face = loc.face;
+  return out;
+}
+
+Reach MeshObject::reach(ProjectionMode mode) const {
+  if (mode == ProjectionMode::closest) return impl_->closest_reach;
+  const double t = smooth_shell().thickness();
+  return Reach{t, t};
+}
+
+const TriangleMesh& MeshObject::mesh() const { return impl_->projector.mesh(); }
+const MeshReport& MeshObject::report() const { return impl_->projector.report(); }
+const MeshProjector& MeshObject::projector() const { return impl_->projector; }
+const MeshChart* MeshObject::chart() const { return impl_->choice.chart ? &*impl_->choice.chart : nullptr; }
+ChartSource MeshObject::chart_source() const {
+  return impl_->choice.chart ? impl_->choice.source : ChartSource::none;
+}
+const std::string& MeshObject::no_chart_reason() const { return impl_->choice.reason; }
+const Vec3& MeshObject::offset() const { return impl_->offset; }
+
+}  // namespace strata

@@ -1,0 +1,146 @@
+// Sign of z. Clean meshes: angle-weighted pseudo-normals (Baerentzen & Aanaes 2005) at the
+// closest feature. Other meshes: generalised winding number (Jacobson et al. 2013), inside
+// iff w > 1/2, evaluated with a cluster hierarchy (Barill et al. 2018): exact solid angles
+// near p, the dipole (vector area) of a cluster when p is farther than kFarFactor radii.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "internal/mesh_projector_impl.hpp"
+
+namespace strata {
+namespace {
+
+constexpr double kFarFactor = 8.0;  // far field when |p - centre| > kFarFactor * cluster radius
+constexpr int kLeafSize = 8;
+
+// Signed solid angle of triangle (a, b, c) seen from p (Van Oosterom & Strackee 1983).
+double solid_angle(const Vec3& p, const Vec3& a0, const Vec3& b0, const Vec3& c0) {
+  const Vec3 a = a0 - p, b = b0 - p, c = c0 - p;
+  const double la = a.norm(), lb = b.norm(), lc = c.norm();
+  const double num = a.dot(b.cross(c));
+  const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+  return 2 * std::atan2(num, den);
+}
+
+int build_node(const std::vector<std::array<Vec3, 3>>& tri, detail::WindingTree& t, int begin, int end) {
+  const int id = static_cast<int>(t.nodes.size());
+  t.nodes.emplace_back();
+  detail::WindingNode node;
+  node.lo = Vec3::Constant(std::numeric_limits<double>::infinity());
+  node.hi = -node.lo;
+  node.dipole = Vec3::Zero();
+  Vec3 weighted = Vec3::Zero();
+  double area = 0;
+  for (int i = begin; i < end; ++i) {
+    const auto& tr = tri[t.order[i]];
+    const Vec3 va = 0.5 * (tr[1] - tr[0]).cross(tr[2] - tr[0]);
+    const double a = va.norm();
+    node.dipole += va;
+    weighted += a * (tr[0] + tr[1] + tr[2]) / 3.0;
+    area += a;
+    for (const auto& v : tr) node.lo = node.lo.cwiseMin(v), node.hi = node.hi.cwiseMax(v);
+  }
+  node.center = area > 0 ? Vec3(weighted / area) : Vec3(0.5 * (node.lo + node.hi));
+  node.radius = 0;
+  for (int i = begin; i < end; ++i)
+    for (const auto& v : tri[t.order[i]]) node.radius = std::max(node.radius, (v - node.center).norm());
+  node.begin = begin, node.end = end;
+  if (end - begin > kLeafSize) {
+    int axis;
+    (node.hi - node.lo).maxCoeff(&axis);
+    const int mid = (begin + end) / 2;
+    std::nth_element(t.order.begin() + begin, t.order.begin() + mid, t.order.begin() + end, [&](int f, int g) {
+      const auto &a = tri[f], &b = tri[g];
+      return a[0][axis] + a[1][axis] + a[2][axis] < b[0][axis] + b[1][axis] + b[2][axis];
+    });
+    node.left = build_node(tri, t, begin, mid);
+    node.right = build_node(tri, t, mid, end);
+  }
+  t.nodes[id] = node;
+  return id;
+}
+
+}  // namespace
+
+void MeshProjector::Impl::build_sign() {
+  const std::size_t nf = faces.size();
+  face_normal.resize(nf);
+  vertex_normal.assign(mesh.vertices.size(), Vec3::Zero());
+  for (std::size_t f = 0; f < nf; ++f) {
+    const auto& t = tri[f];
+    const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]);
+    face_normal[f] = n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 e1 = t[(k + 1) % 3] - t[k], e2 = t[(k + 2) % 3] - t[k];
+      const double angle = std::atan2(e1.cross(e2).norm(), e1.dot(e2));
+      vertex_normal[faces[f][k]] += angle * face_normal[f];
+    }
+  }
+  for (auto& n : vertex_normal)
+    if (n.norm() > 0) n.normalize();
+  // Edge pseudo-normal: sum of the normals of the faces on the edge (two on a clean mesh).
+  std::vector<std::array<long long, 3>> keys;  // (edge key, face, slot)
+  keys.reserve(3 * nf);
+  const long long nv = static_cast<long long>(mesh.vertices.size());
+  for (std::size_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const long long a = faces[f][k], b = faces[f][(k + 1) % 3];
+      keys.push_back({std::min(a, b) * nv + std::max(a, b), static_cast<long long>(f), k});
+    }
+  std::sort(keys.begin(), keys.end());
+  edge_normal.assign(nf, {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()});
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i;
+    Vec3 sum = Vec3::Zero();
+    while (j < keys.size() && keys[j][0] == keys[i][0]) sum += face_normal[keys[j++][1]];
+    if (sum.norm() > 0) sum.normalize();
+    for (std::size_t k = i; k < j; ++k) edge_normal[keys[k][1]][keys[k][2]] = sum;
+    i = j;
+  }
+  winding.order.resize(nf);
+  for (std::size_t f = 0; f < nf; ++f) winding.order[f] = static_cast<int>(f);
+  winding.nodes.clear();
+  winding.nodes.reserve(2 * nf / kLeafSize + 2);
+  build_node(tri, winding, 0, static_cast<int>(nf));
+}
+
+Vec3 MeshProjector::Impl::pseudo_normal(const detail::Candidate& c) const {
+  using detail::Feature;
+  switch (c.tp.feature) {
+    case Feature::face: return face_normal[c.face];
+    case Feature::edge_ab: return edge_normal[c.face][0];
+    case Feature::edge_bc: return edge_normal[c.face][1];
+    case Feature::edge_ca: return edge_normal[c.face][2];
+    case Feature::vertex_a: return vertex_normal[faces[c.face][0]];
+    case Feature::vertex_b: return vertex_normal[faces[c.face][1]];
+    case Feature::vertex_c: return vertex_normal[faces[c.face][2]];
+  }
+  return face_normal[c.face];
+}
+
+double MeshProjector::Impl::winding_number(const Vec3& p) const {
+  double omega = 0;
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const auto& n = winding.nodes[stack[--top]];
+    const Vec3 r = n.center - p;
+    const double dist = r.norm();
+    if (dist > kFarFactor * n.radius) {
+      omega += n.dipole.dot(r) / (dist * dist * dist);  // solid angle of a far cluster (dipole term)
+    } else if (n.left < 0) {
+      for (int i = n.begin; i < n.end; ++i) {
+        const auto& t = tri[winding.order[i]];
+        omega += solid_angle(p, t[0], t[1], t[2]);
+      }
+    } else {
+      stack[top++] = n.left;
+      stack[top++] = n.right;
+    }
+  }
+  return omega / (4 * std::numbers::pi);
+}
+
+}  // namespace strata
