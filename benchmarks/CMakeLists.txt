@@ -8,7 +8,9 @@ foreach(src ${bench_sources})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE strata::planner strata::geometry CGAL::CGAL embree TBB::tbb benchmark::benchmark)
-  target_compile_definitions(${name} PRIVATE STRATA_MESH_DIR="${STRATA_MESH_DIR}" STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})  # support/*.hpp
+  target_compile_definitions(${name} PRIVATE STRATA_MESH_DIR="${STRATA_MESH_DIR}" STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             STRATA_BINARY_DIR="${PROJECT_BINARY_DIR}")
   if(Open3D_FOUND)
     target_link_libraries(${name} PRIVATE Open3D::Open3D)
     target_compile_definitions(${name} PRIVATE STRATA_HAVE_OPEN3D=1)

@@ -8,6 +8,8 @@ packages=(cmake g++ make pkg-config git
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libqhull-dev
   gnuplot-nox)
 if [ "${STRATA_BENCH_DEPS:-0}" = 1 ]; then
+  # libopen3d-dev (0.16) brings libfmt-dev and libeigen3-dev, which its CMake config needs;
+  # it links the same system libembree3. Without it the Open3D rows are simply not built.
   packages+=(libopen3d-dev liborocos-kdl-dev)
 fi
 missing=()
