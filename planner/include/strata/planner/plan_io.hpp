@@ -1,0 +1,27 @@
+#pragma once
+// Output files of `strata plan`: plan.json, trajectory.csv and states.png (the paper's Fig. 4).
+#include <iosfwd>
+#include <string>
+
+#include "strata/planner/plan.hpp"
+#include "strata/planner/trajectory.hpp"
+
+namespace strata {
+
+/// plan.json: "inputs", "segments" [{t0, t1, contacts (1-based), input, delta}], "summary".
+/// With a trajectory, the summary also carries its FK error and sampled joint margin.
+void write_plan_json(std::ostream& out, const Plan& plan, const Trajectory* trajectory = nullptr);
+
+/// Header line of trajectory.csv (no newline) for a hand of `fingers` fingers.
+std::string trajectory_csv_header(int fingers);
+
+/// trajectory.csv: header, then one row per sample (%.17g).
+void write_trajectory_csv(std::ostream& out, const Trajectory& trajectory);
+
+/// Writes directory/states.dat and directory/states.gp and runs gnuplot on them to make
+/// directory/<png_name> (phi_x, phi_y, phi_z, p_x, p_y, p_z, u_1, v_1 against time).
+/// Throws strata::Error if gnuplot is missing or fails. `stride` thins the samples (>= 1).
+void write_states_plot(const Trajectory& trajectory, const std::string& directory,
+                       const std::string& png_name = "states.png", int stride = 10);
+
+}  // namespace strata

@@ -1,0 +1,27 @@
+#pragma once
+// The finger-relocation planner: Algorithm 1 of the paper, steps 1-6 (step 7, the
+// realisation, is in trajectory.hpp). Algorithm, choices and tolerances: docs/planner.md.
+#include <vector>
+
+#include "strata/geometry/object.hpp"
+#include "strata/kinematics/hand.hpp"
+#include "strata/planner/plan.hpp"
+#include "strata/planner/plan_request.hpp"
+
+namespace strata {
+
+/// Plans the reorientation (and translation) of `object` held by `hand`. Throws strata::Error
+/// for a bad request, an object without a chart, fingers that cannot touch the object,
+/// or a goal the hand cannot reach by relocating.
+Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest& request);
+
+/// Step 1 on its own: the initial contacts (u, v) per finger chosen from the geometry (or the
+/// request's explicit ones, checked): reachable with the joint margin, every grasp without one
+/// finger force-closure. Throws strata::Error if no such grasp is found.
+std::vector<Vec2> choose_initial_grasp(const Object& object, const Hand& hand, const PlanRequest& request);
+
+/// Ferrari-Canny epsilon of contacts (u, v) on the object (object frame; pose-independent),
+/// with the request's friction and cone; torques scaled by the object's bounding radius.
+double grasp_epsilon(const Object& object, const std::vector<Vec2>& contacts, const PlanRequest& request);
+
+}  // namespace strata

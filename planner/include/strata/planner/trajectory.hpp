@@ -1,0 +1,44 @@
+#pragma once
+// Realisation (Algorithm 1, step 7): the plan sampled every dt in the real system.
+// Contact fingertips sit on the object's material point p_o + R_o c(u_i, v_i) (no sliding,
+// no rolling), free fingertips at p_o + R_o lift(u_i, v_i, z_i) (smooth mode), and the
+// joints come from the closed-form IK with branch continuity.
+#include <vector>
+
+#include "strata/geometry/object.hpp"
+#include "strata/kinematics/hand.hpp"
+#include "strata/planner/plan.hpp"
+
+namespace strata {
+
+struct FingerSample {
+  double u = 0, v = 0, z = 0;
+  bool contact = true;
+  Vec3 tip = Vec3::Zero();       ///< fingertip target (palm frame) the IK solved for
+  JointVec q = JointVec::Zero(); ///< joint angles
+};
+
+struct TrajectorySample {
+  double t = 0;
+  Vec3 p = Vec3::Zero();    ///< object position
+  Vec3 phi = Vec3::Zero();  ///< integrated angular velocity (phi_x, phi_y, phi_z)
+  Mat3 R = Mat3::Identity();///< object orientation
+  std::vector<FingerSample> fingers;
+};
+
+struct Trajectory {
+  int fingers = 0;
+  double dt = 0;
+  std::vector<TrajectorySample> samples;  ///< t = 0, dt, 2 dt, ..., and the end time last
+  double max_fk_error = 0;      ///< max |FK(q) - tip| over all samples and fingers
+  double min_joint_margin = 0;  ///< min joint margin (rad) over all samples and fingers
+  double max_joint_step = 0;    ///< max |q(t + dt) - q(t)|_inf (rad): branch continuity
+  int min_contacts = 0;         ///< fewest fingers in contact at any sample
+};
+
+/// Samples the plan every dt (dt <= 0: the request's dt) and solves the IK at each sample.
+/// Segments are realised in parallel from their stored start joints. Throws strata::Error
+/// if a target leaves the fingers' reach (a planner bug: the plan was checked).
+Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, double dt = 0);
+
+}  // namespace strata

@@ -1,0 +1,97 @@
+#include "strata/planner/grasp_quality.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+#include "strata/geometry/error.hpp"
+
+namespace strata {
+namespace {
+
+// qhull reports precision problems of degenerate (flat) inputs on its error stream;
+// those are expected here (they mean "no force closure"), so they go to /dev/null.
+FILE* quiet_stream() {
+  static FILE* sink = std::fopen("/dev/null", "w");
+  return sink;
+}
+
+// Any unit vector orthogonal to n.
+Vec3 orthogonal(const Vec3& n) {
+  const Vec3 a = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  return n.cross(a).normalized();
+}
+
+}  // namespace
+
+Eigen::MatrixXd contact_wrenches(const std::vector<GraspContact>& contacts, const Vec3& center,
+                                 const GraspQualityOptions& options) {
+  require(std::isfinite(options.friction) && options.friction > 0,
+          "friction coefficient must be a finite number > 0");
+  require(options.cone_edges >= 3, "the linearised friction cone needs at least 3 edges");
+  require(std::isfinite(options.torque_scale) && options.torque_scale > 0,
+          "torque scale must be a finite length > 0");
+  const int k = options.cone_edges;
+  Eigen::MatrixXd W(6, static_cast<Eigen::Index>(contacts.size()) * k);
+  for (std::size_t c = 0; c < contacts.size(); ++c) {
+    const Vec3& x = contacts[c].position;
+    require(x.allFinite() && center.allFinite() && contacts[c].normal.allFinite(),
+            "grasp contact positions and normals must be finite");
+    const double nn = contacts[c].normal.norm();
+    require(nn > 0, "grasp contact normal must be non-zero");
+    const Vec3 n = contacts[c].normal / nn;
+    const Vec3 t1 = orthogonal(n), t2 = n.cross(t1);
+    for (int e = 0; e < k; ++e) {
+      const double a = 2 * std::numbers::pi * e / k;
+      // The finger pushes: unit normal force along the inward normal -n.
+      const Vec3 f = -n + options.friction * (std::cos(a) * t1 + std::sin(a) * t2);
+      const Eigen::Index col = static_cast<Eigen::Index>(c) * k + e;
+      W.col(col).head<3>() = f;
+      W.col(col).tail<3>() = (x - center).cross(f) / options.torque_scale;
+    }
+  }
+  return W;
+}
+
+double ferrari_canny_epsilon(const std::vector<GraspContact>& contacts, const Vec3& center,
+                             const GraspQualityOptions& options) {
+  const Eigen::MatrixXd W = contact_wrenches(contacts, center, options);
+  if (W.cols() < 7) return 0;  // a 6-D hull with the origin inside needs >= 7 points
+  // Flat wrench sets (rank < 6) cannot contain the origin in their interior. The scale
+  // of the wrenches is about 1, so an absolute threshold is meaningful.
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(W);
+  if (svd.singularValues()(5) < 1e-9) return 0;
+
+  std::vector<coordT> points(W.data(), W.data() + W.size());  // column-major: one point per column
+  qhT qh_storage;
+  qhT* qh = &qh_storage;
+  QHULL_LIB_CHECK
+  qh_zero(qh, quiet_stream());
+  char flags[] = "qhull";
+  const int exitcode = qh_new_qhull(qh, 6, static_cast<int>(W.cols()), points.data(), False, flags,
+                                    nullptr, quiet_stream());
+  double epsilon = 0;
+  if (exitcode == 0) {
+    // Facet hyperplanes: normal . x + offset = 0 with the hull on the negative side,
+    // so the origin is strictly inside iff every offset is negative, and -offset is its distance.
+    epsilon = std::numeric_limits<double>::infinity();
+    facetT* facet;
+    FORALLfacets {
+      epsilon = std::min(epsilon, -facet->offset);
+    }
+    if (!(epsilon > 0)) epsilon = 0;
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong = 0, totlong = 0;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  return epsilon;
+}
+
+}  // namespace strata

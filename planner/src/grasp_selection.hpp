@@ -1,0 +1,63 @@
+#pragma once
+// Internal to the planner: where to put fingers (Algorithm 1, steps 1 and 6).
+// A candidate's "room" is how many consecutive poses of the motion that follows the finger
+// can track from it inside its joint limits with the requested margin.
+#include <optional>
+#include <vector>
+
+#include "planner_context.hpp"
+
+namespace strata::detail {
+
+struct CandidateScore {
+  int index = -1;     ///< into the candidate list
+  int room = 0;       ///< poses tracked (poses[0] is the put-down pose itself)
+  double margin = 0;  ///< min joint margin over the tracked poses
+  JointVec q0 = JointVec::Zero();  ///< joints at poses[0]
+};
+
+/// Scores candidate contacts of finger i along poses (poses[0]: where the finger is put down),
+/// IK branch closest to q_ref at poses[0]. Only candidates reachable at poses[0] are returned,
+/// best first (room, then margin).
+std::vector<CandidateScore> score_candidates(const PlannerContext& ctx, int finger, const JointVec& q_ref,
+                                             const std::vector<Pose>& poses,
+                                             const std::vector<SurfaceSample>& candidates);
+
+/// The lift - move u - move v - put down path of a relocation (or v before u), checked by IK.
+struct RelocationPath {
+  bool ok = false;
+  bool u_first = true;
+  Vec2 to = Vec2::Zero();  ///< destination with v unwrapped next to the start (shortest way round)
+  double min_margin = 0;
+  JointVec q_end = JointVec::Zero();
+};
+
+/// Checks the relocation of finger from `from` to `to` at pose (object still), starting at q_start.
+RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
+                                     const Vec2& from, const Vec2& to);
+
+/// Step 1: initial contacts and joints. poses[0] is the initial pose, then the first motion.
+struct GraspChoice {
+  std::vector<SurfaceSample> contacts;
+  std::vector<JointVec> q;
+  double hold_epsilon = 0;  ///< min over one-finger-away grasps (4-edge cone, conservative)
+};
+GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& poses);
+
+/// Step 6 choice for finger i: a candidate with more room than its current contact (at least
+/// 3/4 of the best room if possible), closest to the finger's home fingertip, whose relocation
+/// path is feasible; nullopt if none. (The hold grasp is checked by the caller.)
+struct RelocationChoice {
+  SurfaceSample target;
+  RelocationPath path;
+  int room = 0;
+};
+std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int finger, const Pose& pose,
+                                                  const std::vector<SurfaceSample>& contacts,
+                                                  const std::vector<JointVec>& q, const std::vector<Pose>& poses,
+                                                  int help = -1);
+/// With help >= 0 the candidate must also make the grasp without finger `help` force closure
+/// (conservative 4-edge screen), so that finger `help` can be relocated next; the room
+/// condition is then relaxed to "can follow at least the next pose".
+
+}  // namespace strata::detail

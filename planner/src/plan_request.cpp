@@ -1,0 +1,42 @@
+#include "strata/planner/plan_request.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "strata/geometry/error.hpp"
+
+namespace strata {
+namespace {
+
+void positive(double value, const char* name, const char* meaning) {
+  require(std::isfinite(value) && value > 0,
+          std::string(name) + " must be a finite number > 0 (" + meaning + "), got " + std::to_string(value));
+}
+
+}  // namespace
+
+void validate_request(const PlanRequest& r) {
+  require(r.axis.allFinite(), "rotation axis must have finite components");
+  require(r.axis.norm() > 1e-12, "rotation axis must be non-zero (e.g. --axis 1,1,1)");
+  require(std::isfinite(r.angle), "rotation angle must be a finite number");
+  require(r.translation.allFinite(), "translation must have finite components");
+  positive(r.lift_height, "lift height h", "fingertips lift to z = h while relocating");
+  positive(r.friction, "friction coefficient mu", "Coulomb friction of the fingertips");
+  require(r.cone_edges >= 3 && r.cone_edges <= 64, "friction cone edges must be between 3 and 64");
+  require(std::isfinite(r.joint_margin) && r.joint_margin >= 0, "joint margin must be a finite number >= 0 (radians)");
+  require(std::isfinite(r.min_epsilon) && r.min_epsilon > 0, "minimum epsilon must be a finite number > 0");
+  positive(r.max_step_angle, "max step angle", "largest rotation of one local step, radians");
+  require(r.max_step_angle <= 1.4, "max step angle must be at most 1.4 rad (80 degrees) so that the palm-axis "
+                                   "decomposition of a step stays well conditioned");
+  positive(r.max_step_length, "max step length", "largest translation of one local step");
+  positive(r.angular_speed, "angular speed", "peak rad/s of rotation flows");
+  positive(r.linear_speed, "linear speed", "peak speed of translation and lift flows");
+  positive(r.chart_speed, "chart speed", "peak speed of u and v flows");
+  positive(r.min_segment_duration, "minimum segment duration", "seconds");
+  positive(r.dt, "dt", "sampling period in seconds");
+  for (std::size_t i = 0; i < r.initial_contacts.size(); ++i)
+    require(r.initial_contacts[i].allFinite(),
+            "initial contact of finger " + std::to_string(i + 1) + " must be finite (u, v)");
+}
+
+}  // namespace strata

@@ -1,0 +1,380 @@
+// Algorithm 1 of the paper, steps 1-6: initial grasp, reference conversion into palm-axis
+// flows, stratified motion planning (one flow at a time) and finger relocation by
+// moving-off flows. See docs/planner.md.
+#include "strata/planner/planner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "grasp_selection.hpp"
+#include "planner_context.hpp"
+#include "strata/fictitious/fictitious_system.hpp"
+#include "strata/geometry/error.hpp"
+#include "strata/planner/grasp_quality.hpp"
+#include "strata/planner/palm_flows.hpp"
+
+namespace strata {
+namespace {
+
+using detail::ObjectFlow;
+using detail::PlannerContext;
+using detail::Pose;
+using detail::SurfaceSample;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Builds the plan's segments while keeping the current state, pose and joints.
+class PlanBuilder {
+ public:
+  PlanBuilder(Plan& plan, const PlannerContext& ctx) : plan_(plan), ctx_(ctx), fsys_(ctx.fingers) {}
+
+  Eigen::VectorXd x;
+  Mat3 R = Mat3::Identity();
+  std::vector<JointVec> q;
+  double t = 0;
+
+  Pose pose() const { return {x.head<3>(), R}; }
+
+  // Appends a flow of `coordinate` by delta; q_end are the joints at its end.
+  void add(int coordinate, double delta, const std::vector<int>& contacts, int step, int relocation,
+           const std::vector<JointVec>& q_end) {
+    if (delta == 0) return;
+    check_stratum(coordinate, contacts);
+    Segment s;
+    s.t0 = t;
+    s.t1 = t + duration(coordinate, delta);
+    s.coordinate = coordinate;
+    s.start = x[coordinate];
+    s.delta = delta;
+    s.contacts = contacts;
+    s.step = step;
+    s.relocation = relocation;
+    s.x0 = x;
+    s.R0 = R;
+    s.q0 = q;
+    plan_.segments.push_back(std::move(s));
+    x[coordinate] += delta;
+    if (coordinate >= 3 && coordinate < 6) R = axis_rotation(coordinate - 3, delta) * R;  // palm-frame ω
+    q = q_end;
+    t = plan_.segments.back().t1;
+  }
+
+ private:
+  double duration(int coordinate, double delta) const {
+    const PlanRequest& r = ctx_.request;
+    double speed = r.linear_speed;
+    if (coordinate >= 3 && coordinate < 6) speed = r.angular_speed;
+    if (coordinate >= 6 && (coordinate - 6) % 3 != 2) speed = r.chart_speed;
+    return std::max(r.min_segment_duration, peak_rate(r.time_scaling) * std::abs(delta) / speed);
+  }
+
+  // Steps 2-3: every flow must be an input of the stratum it runs in (Σ_f, Definition 7):
+  // p, phi anywhere; u_i, v_i, z_i only while finger i is free.
+  void check_stratum(int coordinate, const std::vector<int>& contacts) {
+    std::uint64_t mask = 0;
+    for (int c : contacts) mask |= std::uint64_t{1} << c;
+    auto it = inputs_.find(mask);
+    if (it == inputs_.end()) {
+      const StratumSystem sys = fsys_.stratum_system(Stratum(ctx_.fingers, mask));
+      it = inputs_.emplace(mask, sys.coordinates).first;
+    }
+    if (std::find(it->second.begin(), it->second.end(), coordinate) == it->second.end())
+      throw Error("internal planner error: flow of coordinate " + std::to_string(coordinate) +
+                  " is not an input of its stratum");
+  }
+
+  Plan& plan_;
+  const PlannerContext& ctx_;
+  FictitiousSystem fsys_;
+  std::map<std::uint64_t, std::vector<int>> inputs_;
+};
+
+std::vector<int> all_but(int n, int skip) {
+  std::vector<int> out;
+  for (int i = 0; i < n; ++i)
+    if (i != skip) out.push_back(i);
+  return out;
+}
+
+// Poses of `steps` local steps of fraction f from pose, capped at the remaining fraction.
+std::vector<Pose> lookahead(const PlanRequest& r, const Pose& start, double f, double remaining, int steps) {
+  std::vector<Pose> poses{start};
+  Pose pose = start;
+  for (int k = 0; k < steps && remaining > 0; ++k) {
+    const double fk = std::min(f, remaining);
+    remaining -= fk;
+    pose = detail::append_flow_poses(pose, detail::step_flows(make_local_step(r.axis, r.angle, r.translation, fk)),
+                                     poses);
+  }
+  return poses;
+}
+
+// Result of checking one local step with the current contacts.
+struct StepCheck {
+  bool ok = true;
+  std::vector<std::pair<int, int>> failing;     // (first failing sample, finger)
+  std::vector<std::vector<JointVec>> q_after;   // per flow, joints of every finger at its end
+  double min_margin = kInf;
+};
+
+StepCheck check_step(const PlannerContext& ctx, const Pose& start, const std::vector<ObjectFlow>& flows,
+                     const std::vector<SurfaceSample>& contacts, const std::vector<JointVec>& q) {
+  std::vector<Pose> poses;
+  std::vector<int> flow_end;
+  detail::append_flow_poses(start, flows, poses, &flow_end);
+  StepCheck c;
+  c.q_after.assign(flows.size(), q);
+  for (int i = 0; i < ctx.fingers; ++i) {
+    const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(i)];
+    const SurfaceSample& s = contacts[static_cast<std::size_t>(i)];
+    const Vec3 x = s.point + f.tip_radius * s.normal;
+    JointVec qi = q[static_cast<std::size_t>(i)];
+    std::size_t flow = 0;
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      JointVec qn;
+      double m = 0;
+      const Vec3 xl = x + ctx.request.lift_height * s.normal;
+      if (!detail::ik_step(f, poses[k].apply(x), qi, ctx.request.joint_margin, qn, m) ||
+          !detail::liftable(f, poses[k].apply(xl), qn, ctx.request.joint_margin)) {
+        c.ok = false;
+        c.failing.emplace_back(static_cast<int>(k), i);
+        break;
+      }
+      qi = qn;
+      c.min_margin = std::min(c.min_margin, m);
+      while (flow < flow_end.size() && static_cast<int>(k) == flow_end[flow]) c.q_after[flow++][static_cast<std::size_t>(i)] = qi;
+    }
+  }
+  std::sort(c.failing.begin(), c.failing.end());
+  return c;
+}
+
+}  // namespace
+
+double grasp_epsilon(const Object& object, const std::vector<Vec2>& contacts, const PlanRequest& request) {
+  require(object.has_chart(), "object '" + object.name() + "' has no (u, v) chart");
+  const ChartDomain d = object.domain();
+  const Box3 b = object.bounds();
+  std::vector<GraspContact> g;
+  for (const Vec2& uv : contacts) {
+    const Lifted l = object.lift(normalize_coords(d, {uv.x(), uv.y(), 0}), ProjectionMode::smooth);
+    g.push_back({l.point, l.normal});
+  }
+  GraspQualityOptions opt;
+  opt.friction = request.friction;
+  opt.cone_edges = request.cone_edges;
+  opt.torque_scale = 0.5 * (b.hi - b.lo).maxCoeff();
+  return ferrari_canny_epsilon(g, Vec3::Zero(), opt);
+}
+
+namespace {
+
+void check_inputs(const Object& object, const Hand& hand, const PlanRequest& request) {
+  validate_request(request);
+  validate_hand(hand);
+  require(object.has_chart(), "object '" + object.name() +
+                                  "' has no (u, v) chart; the planner moves fingers in chart coordinates");
+  double r_max = 0;
+  for (const Finger& f : hand.fingers) r_max = std::max(r_max, f.tip_radius);
+  const Reach reach = object.reach(ProjectionMode::smooth);
+  require(request.lift_height + r_max < reach.outside,
+          "lift height h = " + std::to_string(request.lift_height) + " (plus tip radius " + std::to_string(r_max) +
+              ") must be below the object's outside reach " + std::to_string(reach.outside) +
+              ", where lifting along the normal stays invertible");
+}
+
+double step_fraction(const PlanRequest& r) {
+  double f = 1;
+  if (r.angle != 0) f = std::min(f, r.max_step_angle / std::abs(r.angle));
+  const double len = r.translation.norm();
+  if (len > 0) f = std::min(f, r.max_step_length / len);
+  return f;
+}
+
+}  // namespace
+
+std::vector<Vec2> choose_initial_grasp(const Object& object, const Hand& hand, const PlanRequest& request) {
+  check_inputs(object, hand, request);
+  PlannerContext ctx(object, hand, request);
+  const double f = step_fraction(request);
+  const auto g = detail::initial_grasp(ctx, lookahead(request, Pose{}, f, 1.0, 4));
+  std::vector<Vec2> out;
+  for (const auto& s : g.contacts) out.push_back(s.uv);
+  return out;
+}
+
+Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest& request) {
+  const auto clock_start = std::chrono::steady_clock::now();
+  check_inputs(object, hand, request);
+  PlannerContext ctx(object, hand, request);
+  const int n = ctx.fingers;
+  const PlanRequest& r = request;
+
+  Plan plan;
+  plan.request = request;
+  plan.object_name = object.name();
+  plan.hand_name = hand.name;
+  plan.fingers = n;
+  plan.initial_rotation = Mat3::Identity();
+  plan.goal_rotation = axis_angle_rotation(r.axis, r.angle) * plan.initial_rotation;
+  plan.goal_position = r.translation;
+
+  // Step 4: local steps of at most max_step_angle / max_step_length; the steps all rotate about
+  // the same axis, so their product is exactly Rot(axis, angle) whatever their sizes.
+  const double f_max = step_fraction(r);
+  const double f_min = f_max / 64;
+  const int kLookahead = 4;
+
+  // Step 1: initial grasp.
+  detail::GraspChoice grasp = detail::initial_grasp(ctx, lookahead(r, Pose{}, f_max, 1.0, kLookahead));
+  std::vector<SurfaceSample> contacts = grasp.contacts;
+
+  PlanBuilder b(plan, ctx);
+  b.x = Eigen::VectorXd::Zero(6 + 3 * n);
+  for (int i = 0; i < n; ++i) {
+    b.x[finger_coordinate(i, 0)] = contacts[static_cast<std::size_t>(i)].uv.x();
+    b.x[finger_coordinate(i, 1)] = contacts[static_cast<std::size_t>(i)].uv.y();
+  }
+  b.q = grasp.q;
+  plan.initial_state = b.x;
+  plan.initial_joints = b.q;
+  double min_margin = kInf;
+  for (int i = 0; i < n; ++i)
+    min_margin = std::min(min_margin, joint_margin(hand.fingers[static_cast<std::size_t>(i)], b.q[static_cast<std::size_t>(i)]));
+
+  const std::vector<int> everyone = all_but(n, -1);
+  double remaining = 1, f = f_max;
+  int step_index = 0, stalls = 0;
+  double min_eps = kInf;
+  bool any_motion = r.angle != 0 || r.translation.norm() > 0;
+  while (any_motion && remaining > 0) {
+    const double f_try = std::min(f, remaining);
+    const LocalStep step = make_local_step(r.axis, r.angle, r.translation, f_try);
+    const std::vector<ObjectFlow> flows = detail::step_flows(step);
+    const StepCheck chk = check_step(ctx, b.pose(), flows, contacts, b.q);
+    if (chk.ok) {
+      // Step 5: the local step as flows about the palm axes (and along them), one at a time.
+      for (std::size_t k = 0; k < flows.size(); ++k)
+        b.add(flows[k].coordinate, flows[k].delta, everyone, step_index, -1, chk.q_after[k]);
+      min_margin = std::min(min_margin, chk.min_margin);
+      remaining = (f_try >= remaining) ? 0 : remaining - f_try;
+      ++step_index;
+      stalls = 0;
+      f = std::min(f_max, 2 * f);
+      continue;
+    }
+    // Step 6: a relocation phase. The fingers that cannot follow the step go first (earliest
+    // failure first), then the others; each is relocated only if the grasp holding the object
+    // without it is force closure, and (for the others) only if that gives it clearly more room.
+    bool relocated = false;
+    if (n > 3) {
+      const std::vector<Pose> ahead = lookahead(r, b.pose(), f_try, remaining, kLookahead);
+      std::vector<int> order;
+      std::vector<bool> failing(static_cast<std::size_t>(n), false);
+      for (const auto& fl : chk.failing) order.push_back(fl.second), failing[static_cast<std::size_t>(fl.second)] = true;
+      for (int i = 0; i < n; ++i)
+        if (!failing[static_cast<std::size_t>(i)]) order.push_back(i);
+      // Relocates finger i (helping finger `help` if >= 0); false if not possible or not useful.
+      auto relocate = [&](int i, int help) -> bool {
+        // The grasp holding the object while finger i is away (pose independent).
+        std::vector<SurfaceSample> hold;
+        for (int j = 0; j < n; ++j)
+          if (j != i) hold.push_back(contacts[static_cast<std::size_t>(j)]);
+        int room_here = 0;
+        if (help < 0 && !failing[static_cast<std::size_t>(i)]) {
+          // A finger that can still follow is worth moving only if it would otherwise soon stop
+          // (less than half the lookahead) and the move at least doubles its room.
+          const std::vector<SurfaceSample> cur{contacts[static_cast<std::size_t>(i)]};
+          const auto here = detail::score_candidates(ctx, i, b.q[static_cast<std::size_t>(i)], ahead, cur);
+          room_here = here.empty() ? 0 : here[0].room;
+          if (2 * room_here >= static_cast<int>(ahead.size())) return false;
+        }
+        const double eps = ctx.epsilon(hold, r.cone_edges);
+        if (eps < r.min_epsilon) return false;
+        const auto choice = detail::choose_relocation(ctx, i, b.pose(), contacts, b.q, ahead, help);
+        if (!choice) return false;
+        if (help < 0 && !failing[static_cast<std::size_t>(i)] && 2 * room_here >= choice->room) return false;
+          failing[static_cast<std::size_t>(i)] = false;
+          Relocation rel;
+          rel.finger = i;
+          rel.before_step = step_index;
+          rel.from = contacts[static_cast<std::size_t>(i)].uv;
+          rel.to = choice->target.uv;
+          rel.epsilon = eps;
+          const int id = static_cast<int>(plan.relocations.size());
+          plan.relocations.push_back(rel);
+          min_eps = std::min(min_eps, eps);
+          min_margin = std::min(min_margin, choice->path.min_margin);
+          // Moving-off flow z_i: 0 -> h, moving-on flows u_i, v_i at height h, z_i: h -> 0.
+          const std::vector<int> holding = all_but(n, i);
+          const Vec2 from = rel.from, to = rel.to;
+          const Vec2 corner = choice->path.u_first ? Vec2(to.x(), from.y()) : Vec2(from.x(), to.y());
+          const double h = r.lift_height;
+          // Joints at each flow's end: IK branch closest to the previous flow's end (the path
+          // check followed the same path densely, so this is the continuous branch).
+          auto joints_at = [&](const Vec2& uv, double z) {
+            std::vector<JointVec> qs = b.q;
+            JointVec qn;
+            double m = 0;
+            if (detail::ik_step(hand.fingers[static_cast<std::size_t>(i)], b.pose().apply(ctx.tip(i, uv, z)),
+                                b.q[static_cast<std::size_t>(i)], -kInf, qn, m, kInf))
+              qs[static_cast<std::size_t>(i)] = qn;
+            return qs;
+          };
+          const int zc = finger_coordinate(i, 2);
+          const int first = choice->path.u_first ? finger_coordinate(i, 0) : finger_coordinate(i, 1);
+          const int second = choice->path.u_first ? finger_coordinate(i, 1) : finger_coordinate(i, 0);
+          const int fa = choice->path.u_first ? 0 : 1, sa = 1 - fa;
+          b.add(zc, h, holding, -1, id, joints_at(from, h));
+          b.add(first, (corner - from)[fa], holding, -1, id, joints_at(corner, h));
+          b.add(second, (to - corner)[sa], holding, -1, id, joints_at(to, h));
+          std::vector<JointVec> q_down = b.q;
+          q_down[static_cast<std::size_t>(i)] = choice->path.q_end;
+          b.add(zc, -h, holding, -1, id, q_down);
+          // The state holds the unwrapped v; the sample keeps it too (lift wraps it).
+          contacts[static_cast<std::size_t>(i)] = choice->target;
+          contacts[static_cast<std::size_t>(i)].uv =
+              Vec2(b.x[finger_coordinate(i, 0)], b.x[finger_coordinate(i, 1)]);
+          relocated = true;
+          return true;
+      };
+      for (const int i : order) relocate(i, -1);
+      // A finger that still cannot follow, because the grasp without it is not force closure:
+      // first move another finger so that it becomes force closure, then move this one.
+      for (const auto& fl : chk.failing) {
+        const int i = fl.second;
+        if (!failing[static_cast<std::size_t>(i)]) continue;
+        for (int j = 0; j < n && failing[static_cast<std::size_t>(i)]; ++j)
+          if (j != i && relocate(j, i)) relocate(i, -1);
+      }
+    }
+    // Relocation phases that do not let the step through are retried twice, then the step is halved.
+    if (relocated && ++stalls <= 2) continue;
+    stalls = 0;
+    f /= 2;
+    if (f < f_min) {
+      const double done = (1 - remaining) * 100;
+      throw Error("goal not reachable: after " + std::to_string(done) + "% of the motion no relocation lets every "
+                  "finger follow the next local step inside its joint limits (margin " +
+                  std::to_string(r.joint_margin) + " rad) while the grasps stay force closure; try a smaller "
+                  "translation, a smaller joint margin or a larger friction coefficient");
+    }
+  }
+
+  plan.final_state = b.x;
+  plan.final_rotation = b.R;
+  PlanSummary& s = plan.summary;
+  s.relocations = static_cast<int>(plan.relocations.size());
+  s.local_steps = step_index;
+  s.duration = plan.duration();
+  s.final_position_error = (b.x.head<3>() - plan.goal_position).norm();
+  s.final_orientation_error = rotation_distance(b.R, plan.goal_rotation);
+  s.min_epsilon = plan.relocations.empty() ? ctx.epsilon(contacts, r.cone_edges) : min_eps;
+  s.min_joint_margin = min_margin;
+  s.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  return plan;
+}
+
+}  // namespace strata

@@ -1,0 +1,118 @@
+#pragma once
+// Internal to the planner: the object/hand/request bundle every planning stage uses,
+// poses along flows, and IK tracking along a sequence of fingertip targets.
+#include <limits>
+#include <vector>
+
+#include "strata/geometry/object.hpp"
+#include "strata/kinematics/hand.hpp"
+#include "strata/kinematics/ik.hpp"
+#include "strata/planner/palm_flows.hpp"
+#include "strata/planner/plan_request.hpp"
+
+namespace strata::detail {
+
+/// Object pose: a point x of the object frame is at p + R x in the palm frame.
+struct Pose {
+  Vec3 p = Vec3::Zero();
+  Mat3 R = Mat3::Identity();
+  Vec3 apply(const Vec3& x) const { return p + R * x; }
+};
+
+/// A contact candidate: chart coordinates, surface point and outward normal (object frame).
+struct SurfaceSample {
+  Vec2 uv = Vec2::Zero();
+  Vec3 point = Vec3::Zero();
+  Vec3 normal = Vec3::Zero();
+};
+
+/// Planning resolution: the planner checks IK every this many radians / length units.
+inline constexpr double kAngleResolution = 0.05;
+inline constexpr double kLengthResolution = 0.05;
+/// Flows smaller than this are rounding noise of the decomposition (e.g. phi_x of a rotation
+/// about z): dropped, which changes the final pose by less than 1e-13.
+inline constexpr double kNegligibleFlow = 1e-13;
+/// Largest joint change (rad) between two planning samples: more means the IK switched branch.
+inline constexpr double kMaxJointJump = 0.5;
+
+class PlannerContext {
+ public:
+  PlannerContext(const Object& object, const Hand& hand, const PlanRequest& request);
+
+  const Object& object;
+  const Hand& hand;
+  const PlanRequest& request;
+  int fingers = 0;
+  ChartDomain domain;
+  double torque_scale = 1;  ///< half the largest bounding-box edge
+  double chart_span = 1;    ///< max(u span, v span): the chart's unit for sampling
+  std::vector<SurfaceSample> grid;  ///< candidate contacts over the chart
+
+  /// Surface point and normal at (u, v) (smooth mode; v wrapped into the domain).
+  SurfaceSample surface(const Vec2& uv) const;
+  /// Fingertip centre of `finger` at (u, v, z) in the object frame: lift(u, v, z + tip radius).
+  Vec3 tip(int finger, const Vec2& uv, double z) const;
+  /// Ferrari-Canny epsilon of these contacts (object frame) with `edges` cone edges.
+  double epsilon(const std::vector<SurfaceSample>& contacts, int edges) const;
+  /// min over fingers j != keep of epsilon(contacts without j): the grasps that hold the
+  /// object while j is away (keep < 0: over all j). Conservative 4-edge cone when edges = 4.
+  double min_hold_epsilon(const std::vector<SurfaceSample>& contacts, int keep, int edges) const;
+  /// Number of IK samples for a chart move of |delta|.
+  int chart_samples(double delta) const;
+};
+
+/// Result of following one finger along a sequence of targets.
+struct Track {
+  int reached = 0;          ///< targets passed (consecutive, from the first)
+  bool ok = true;           ///< all targets passed
+  double min_margin = std::numeric_limits<double>::infinity();
+  JointVec q = JointVec::Zero();  ///< joints at the last passed target
+};
+
+/// One IK step with branch continuity: the within-limits branch closest to q_prev, accepted
+/// if its margin is >= margin and it moved by <= kMaxJointJump. Returns false otherwise.
+bool ik_step(const Finger& finger, const Vec3& target, const JointVec& q_prev, double margin, JointVec& q_out,
+             double& margin_out, double max_jump = kMaxJointJump);
+
+/// True if the fingertip can be lifted there: target reachable with half the margin (branch
+/// closest to q, no jump limit). A finger that could not lift could never be relocated.
+bool liftable(const Finger& finger, const Vec3& lifted_target, const JointVec& q, double margin);
+
+/// Follows finger from q_start through targets(k), k = 0..count-1 (palm frame).
+template <class Targets>
+Track follow(const Finger& finger, const JointVec& q_start, int count, Targets&& targets, double margin,
+             double max_jump = kMaxJointJump) {
+  Track t;
+  t.q = q_start;
+  for (int k = 0; k < count; ++k) {
+    JointVec q;
+    double m = 0;
+    if (!ik_step(finger, targets(k), t.q, margin, q, m, max_jump)) {
+      t.ok = false;
+      return t;
+    }
+    t.q = q;
+    t.min_margin = std::min(t.min_margin, m);
+    ++t.reached;
+  }
+  return t;
+}
+
+/// One flow of a local step: coordinate (0..5 = p_x..phi_z) and its delta.
+struct ObjectFlow {
+  int coordinate = 0;
+  double delta = 0;
+};
+
+/// The non-zero flows of a local step in execution order: phi_x, phi_y, phi_z, p_x, p_y, p_z.
+std::vector<ObjectFlow> step_flows(const LocalStep& step);
+
+/// Pose after moving coordinate by amount from pose (rotation: left multiplication).
+Pose apply_flow(const Pose& pose, int coordinate, double amount);
+
+/// Appends poses sampled along the flows (every resolution, each flow's end exactly), not the start.
+/// flow_end[k] receives the index in out of flow k's last pose (if non-null).
+Pose append_flow_poses(const Pose& start, const std::vector<ObjectFlow>& flows, std::vector<Pose>& out,
+                       std::vector<int>* flow_end = nullptr);
+
+}  // namespace strata::detail

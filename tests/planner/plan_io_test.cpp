@@ -1,0 +1,110 @@
+// plan.json, trajectory.csv and states.png.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "planner_fixture.hpp"
+#include "strata/geometry/error.hpp"
+#include "strata/planner/plan_io.hpp"
+
+using namespace strata;
+
+namespace {
+
+const strata::test::Task& small_task() {
+  PlanRequest r;
+  r.axis = Vec3(0, 0, 1);
+  r.angle = std::numbers::pi / 2;
+  return strata::test::task("z90", "egg", r);
+}
+
+}  // namespace
+
+TEST(PlanIo, JsonHasInputsSegmentsSummary) {
+  const auto& t = small_task();
+  std::ostringstream out;
+  write_plan_json(out, t.plan, &t.trajectory);
+  const auto j = nlohmann::json::parse(out.str());
+  ASSERT_TRUE(j.contains("inputs") && j.contains("segments") && j.contains("summary"));
+  EXPECT_EQ(j["segments"].size(), t.plan.segments.size());
+  for (std::size_t k = 0; k < t.plan.segments.size(); ++k) {
+    const auto& s = j["segments"][k];
+    EXPECT_EQ(s["t0"].get<double>(), t.plan.segments[k].t0);
+    EXPECT_EQ(s["delta"].get<double>(), t.plan.segments[k].delta);
+    EXPECT_EQ(s["input"].get<std::string>(), coordinate_name(t.plan.segments[k].coordinate, 4));
+    for (const auto& c : s["contacts"]) EXPECT_TRUE(c.get<int>() >= 1 && c.get<int>() <= 4);  // 1-based
+  }
+  for (const char* key : {"relocations", "duration", "final_position_error", "final_orientation_error",
+                          "min_epsilon", "min_joint_margin", "planning_time"})
+    EXPECT_TRUE(j["summary"].contains(key)) << key;
+  EXPECT_EQ(j["inputs"]["axis"][2].get<double>(), 1.0);
+}
+
+TEST(PlanIo, CoordinateNames) {
+  EXPECT_EQ(coordinate_name(0, 4), "p_x");
+  EXPECT_EQ(coordinate_name(5, 4), "phi_z");
+  EXPECT_EQ(coordinate_name(6, 4), "u_1");
+  EXPECT_EQ(coordinate_name(17, 4), "z_4");
+  for (int k = 0; k < 18; ++k) EXPECT_EQ(coordinate_index(coordinate_name(k, 4), 4), k);
+  EXPECT_THROW(coordinate_name(18, 4), Error);
+  EXPECT_THROW(coordinate_index("w_1", 4), Error);
+  EXPECT_THROW(coordinate_index("u_5", 4), Error);
+}
+
+TEST(PlanIo, CsvHeaderRowsAndExactNumbers) {
+  const auto& t = small_task();
+  std::ostringstream out;
+  write_trajectory_csv(out, t.trajectory);
+  std::istringstream in(out.str());
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header.rfind("t,p_x,p_y,p_z,phi_x,phi_y,phi_z,r11,r12,r13,r21,r22,r23,r31,r32,r33,u_1,v_1,z_1,contact_1,"
+                         "tip_1_x,tip_1_y,tip_1_z,q_1_1,q_1_2,q_1_3,u_2",
+                         0),
+            0u);
+  EXPECT_EQ(std::count(header.begin(), header.end(), ','), 16 + 10 * 4 - 1);
+  std::string line;
+  std::size_t rows = 0;
+  std::string last;
+  while (std::getline(in, line)) {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 16 + 10 * 4 - 1);
+    last = line;
+  }
+  EXPECT_EQ(rows, t.trajectory.samples.size());
+  // %.17g round trip: the last row's r11 reads back to the same double.
+  std::istringstream cells(last);
+  std::string cell;
+  for (int k = 0; k < 8; ++k) std::getline(cells, cell, ',');
+  EXPECT_EQ(std::strtod(cell.c_str(), nullptr), t.trajectory.samples.back().R(0, 0));
+}
+
+TEST(PlanIo, StatesPlotIsAPng) {
+  const auto& t = small_task();
+  const auto dir = std::filesystem::path(STRATA_BINARY_DIR) / "planner-plot-test";
+  std::filesystem::create_directories(dir);
+  write_states_plot(t.trajectory, dir.string());
+  std::ifstream png(dir / "states.png", std::ios::binary);
+  char sig[8] = {};
+  png.read(sig, 8);
+  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
+  EXPECT_TRUE(std::filesystem::exists(dir / "states.dat"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "states.gp"));
+}
+
+TEST(PlanIo, MissingGnuplotIsAClearError) {
+  const auto& t = small_task();
+  setenv("STRATA_GNUPLOT", "/nonexistent/gnuplot", 1);
+  try {
+    write_states_plot(t.trajectory, STRATA_BINARY_DIR);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("gnuplot"), std::string::npos);
+  }
+  unsetenv("STRATA_GNUPLOT");
+}
