@@ -38,7 +38,7 @@ class Object {
 
   /// Coherent projection: same result as project(p, mode), but starts from a previous result
   /// for a nearby point (trajectories), which makes it much cheaper.
-  virtual Projection project_near(const Vec3& p, const Projection& previous,
+  virtual Projection project_near(const Vec3& p, const Projection& /*previous*/,
                                   ProjectionMode mode = ProjectionMode::closest) const {
     return project(p, mode);
   }

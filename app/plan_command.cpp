@@ -1,0 +1,119 @@
+// strata plan: Algorithm 1 end to end. Writes plan.json, trajectory.csv and states.png
+// into a directory that appears only when everything succeeded.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "commands.hpp"
+#include "output.hpp"
+#include "strata/geometry/error.hpp"
+#include "strata/geometry/object.hpp"
+#include "strata/geometry/point_io.hpp"
+#include "strata/kinematics/hand.hpp"
+#include "strata/planner/object_scaling.hpp"
+#include "strata/planner/plan_io.hpp"
+#include "strata/planner/planner.hpp"
+#include "strata/planner/trajectory.hpp"
+
+namespace strata::app {
+namespace {
+
+struct PlanOptions {
+  std::string object = "egg", hand, axis = "1,1,1", translate = "0,0,0", out = "strata-run", fit = "auto";
+  double angle_deg = 360, height = PlanRequest{}.lift_height, friction = PlanRequest{}.friction,
+         dt = PlanRequest{}.dt;
+  std::string cubic_or_quintic = "quintic";
+};
+
+// "X,Y,Z" -> vector, with the option's name in the message.
+Vec3 parse_vector(const std::string& text, const std::string& option) {
+  std::istringstream in(text);
+  std::vector<Vec3> rows;
+  try {
+    rows = read_triples(in, option);
+  } catch (const Error& e) {
+    throw Error(option + " expects X,Y,Z (three finite numbers), got '" + text + "'");
+  }
+  if (rows.size() != 1) throw Error(option + " expects X,Y,Z (three finite numbers), got '" + text + "'");
+  return rows.front();
+}
+
+bool is_analytic_spec(const std::string& spec) {
+  return spec == "egg" || spec == "peanut" || spec.rfind("sphere", 0) == 0 || spec.rfind("ellipsoid", 0) == 0;
+}
+
+void run_plan(const PlanOptions& o) {
+  PlanRequest request;
+  request.axis = parse_vector(o.axis, "--axis");
+  if (request.axis.norm() == 0) throw Error("--axis must not be the zero vector");
+  if (!std::isfinite(o.angle_deg)) throw Error("--angle must be a finite number of degrees");
+  request.angle = o.angle_deg * std::numbers::pi / 180;
+  request.translation = parse_vector(o.translate, "--translate");
+  request.lift_height = o.height;
+  request.friction = o.friction;
+  request.dt = o.dt;
+  if (o.cubic_or_quintic == "cubic") request.time_scaling = TimeScaling::cubic;
+  else if (o.cubic_or_quintic != "quintic") throw Error("--timing must be 'quintic' or 'cubic'");
+  validate_request(request);
+
+  const Hand hand = o.hand.empty() ? default_hand() : load_hand(o.hand);
+  std::unique_ptr<Object> object = make_object(o.object);
+  if (o.fit == "on" || (o.fit == "auto" && !is_analytic_spec(o.object))) object = fit_to_egg(std::move(object));
+  else if (o.fit != "auto" && o.fit != "off") throw Error("--fit must be 'auto', 'on' or 'off'");
+
+  StagedDirectory dir(o.out);  // checked before the work, so a bad --out fails fast
+  const Plan plan = plan_manipulation(*object, hand, request);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Trajectory trajectory = realise(plan, *object, hand, request.dt);
+  const double realise_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const auto write = [&](const char* name, auto&& body) {
+    std::ofstream out(dir.path() / name);
+    body(out);
+    out.close();
+    if (!out) throw Error(std::string("cannot write ") + name + " in " + dir.path().string());
+  };
+  write("plan.json", [&](std::ostream& out) { write_plan_json(out, plan, &trajectory); });
+  write("trajectory.csv", [&](std::ostream& out) { write_trajectory_csv(out, trajectory); });
+  write_states_plot(trajectory, dir.path().string(), "states.png");
+  dir.commit();
+
+  const PlanSummary& s = plan.summary;
+  std::printf("strata plan: %s, %s, rotation %.6g deg about [%g %g %g], translation [%g %g %g]\n",
+              plan.object_name.c_str(), plan.hand_name.c_str(), o.angle_deg, request.axis.x(), request.axis.y(),
+              request.axis.z(), request.translation.x(), request.translation.y(), request.translation.z());
+  std::printf("  segments %zu, local steps %d, relocations %d, duration %.3f s\n", plan.segments.size(),
+              s.local_steps, s.relocations, s.duration);
+  std::printf("  final error: position %.3g, orientation %.3g rad\n", s.final_position_error,
+              s.final_orientation_error);
+  std::printf("  min Ferrari-Canny epsilon %.4g (mu %.3g), min joint margin %.4g rad, max FK error %.3g\n",
+              s.min_epsilon, request.friction, std::min(s.min_joint_margin, trajectory.min_joint_margin),
+              trajectory.max_fk_error);
+  std::printf("  planning %.1f ms, realisation at dt %.3g s: %zu samples in %.1f ms\n", 1e3 * s.planning_time,
+              request.dt, trajectory.samples.size(), 1e3 * realise_time);
+  std::printf("  wrote %s/plan.json, trajectory.csv, states.png\n", o.out.c_str());
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app) {
+  auto o = std::make_shared<PlanOptions>();
+  CLI::App* cmd = app.add_subcommand("plan", "plan a reorientation by finger relocation (the paper's Algorithm 1)");
+  cmd->add_option("--object", o->object, "egg | sphere[:R] | ellipsoid:A,B,C | peanut | mesh file")->capture_default_str();
+  cmd->add_option("--hand", o->hand, "hand model JSON (default: data/hands/default.json)");
+  cmd->add_option("--axis", o->axis, "rotation axis X,Y,Z (palm frame)")->capture_default_str();
+  cmd->add_option("--angle", o->angle_deg, "rotation angle in degrees")->capture_default_str();
+  cmd->add_option("--translate", o->translate, "object translation X,Y,Z")->capture_default_str();
+  cmd->add_option("--height", o->height, "lift height h of relocating fingertips")->capture_default_str();
+  cmd->add_option("--friction", o->friction, "Coulomb friction coefficient mu (> 0)")->capture_default_str();
+  cmd->add_option("--dt", o->dt, "sampling period of trajectory.csv (s)")->capture_default_str();
+  cmd->add_option("--timing", o->cubic_or_quintic, "time scaling of every flow: quintic | cubic")->capture_default_str();
+  cmd->add_option("--fit", o->fit, "scale the object to the hand: auto (meshes only) | on | off")->capture_default_str();
+  cmd->add_option("--out", o->out, "output directory")->capture_default_str();
+  cmd->callback([o] { run_plan(*o); });
+}
+
+}  // namespace strata::app

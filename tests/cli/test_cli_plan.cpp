@@ -1,0 +1,91 @@
+// strata plan end to end: the files it writes, their contracts, and its errors.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "cli_support.hpp"
+
+namespace strata::test {
+namespace {
+
+std::string expected_header(int fingers) {
+  std::string h = "t,p_x,p_y,p_z,phi_x,phi_y,phi_z,r11,r12,r13,r21,r22,r23,r31,r32,r33";
+  for (int i = 1; i <= fingers; ++i) {
+    const std::string s = std::to_string(i);
+    h += ",u_" + s + ",v_" + s + ",z_" + s + ",contact_" + s + ",tip_" + s + "_x,tip_" + s + "_y,tip_" + s + "_z,q_" +
+         s + "_1,q_" + s + "_2,q_" + s + "_3";
+  }
+  return h;
+}
+
+TEST(CliPlan, DefaultTaskWritesPlanTrajectoryAndFigure) {
+  ScratchDir dir;
+  const RunResult r = run_strata("plan --dt 0.01 --out run", dir.path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("relocations"), std::string::npos) << r.out;
+
+  const nlohmann::json plan = nlohmann::json::parse(slurp(dir.path / "run" / "plan.json"));
+  ASSERT_TRUE(plan.contains("inputs"));
+  ASSERT_TRUE(plan.contains("segments"));
+  ASSERT_TRUE(plan.contains("summary"));
+  const auto& segments = plan["segments"];
+  ASSERT_GT(segments.size(), 10u);
+  double t = 0;
+  const std::set<std::string> object_inputs = {"p_x", "p_y", "p_z", "phi_x", "phi_y", "phi_z"};
+  for (const auto& s : segments) {
+    EXPECT_NEAR(s["t0"].get<double>(), t, 1e-12);  // back to back
+    t = s["t1"].get<double>();
+    EXPECT_GE(s["contacts"].size(), 3u);            // at least three fingers hold the object
+    const std::string input = s["input"];
+    if (s["contacts"].size() < 4) EXPECT_EQ(object_inputs.count(input), 0u) << "object moved with a finger away";
+  }
+  const auto& summary = plan["summary"];
+  EXPECT_GE(summary["relocations"].get<int>(), 1);
+  EXPECT_LT(summary["final_orientation_error"].get<double>(), 1e-9);
+  EXPECT_LT(summary["final_position_error"].get<double>(), 1e-9);
+  EXPECT_GT(summary["min_epsilon"].get<double>(), 0.0);
+
+  const std::string csv = slurp(dir.path / "run" / "trajectory.csv");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), expected_header(4));
+  EXPECT_GT(count_lines(csv), 100);
+
+  const std::string png = slurp(dir.path / "run" / "states.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+}
+
+struct BadPlan {
+  std::string name, args, expect;
+};
+class CliPlanErrors : public ::testing::TestWithParam<BadPlan> {};
+
+TEST_P(CliPlanErrors, OneLineStatusTwoNoRunDirectory) {
+  const BadPlan& c = GetParam();
+  ScratchDir dir;
+  spit(dir.path / "broken.json", "{ \"name\": \"broken\", \"fingers\": [ }");
+  const RunResult r = run_strata("plan --dt 0.05 --out run " + c.args, dir.path);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "run"));
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path))
+    EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, CliPlanErrors,
+    ::testing::Values(BadPlan{"zero_axis", "--axis 0,0,0", "axis"},
+                      BadPlan{"axis_not_three", "--axis 1,1", "--axis"},
+                      BadPlan{"friction_zero", "--friction 0", "friction"},
+                      BadPlan{"friction_negative", "--friction -0.5", "friction"},
+                      BadPlan{"hand_does_not_parse", "--hand broken.json", "broken.json"},
+                      BadPlan{"hand_missing", "--hand nowhere.json", "nowhere.json"},
+                      BadPlan{"object_unknown", "--object teapot", "teapot"},
+                      BadPlan{"unreachable_translation", "--translate 50,0,0", "reach"}),
+    [](const auto& info) { return info.param.name; });
+
+}  // namespace
+}  // namespace strata::test
