@@ -23,9 +23,10 @@ namespace {
 
 struct PlanOptions {
   std::string object = "egg", hand, axis = "1,1,1", translate = "0,0,0", out = "strata-run", fit = "auto";
-  double angle_deg = 360, height = PlanRequest{}.lift_height, friction = PlanRequest{}.friction,
+  double angle_deg = 360, height = 0, friction = PlanRequest{}.friction,
          dt = PlanRequest{}.dt;
   std::string cubic_or_quintic = "quintic";
+  bool height_given = false;
 };
 
 // "X,Y,Z" -> vector, with the option's name in the message.
@@ -52,7 +53,6 @@ void run_plan(const PlanOptions& o) {
   if (!std::isfinite(o.angle_deg)) throw Error("--angle must be a finite number of degrees");
   request.angle = o.angle_deg * std::numbers::pi / 180;
   request.translation = parse_vector(o.translate, "--translate");
-  request.lift_height = o.height;
   request.friction = o.friction;
   request.dt = o.dt;
   if (o.cubic_or_quintic == "cubic") request.time_scaling = TimeScaling::cubic;
@@ -63,6 +63,12 @@ void run_plan(const PlanOptions& o) {
   std::unique_ptr<Object> object = make_object(o.object);
   if (o.fit == "on" || (o.fit == "auto" && !is_analytic_spec(o.object))) object = fit_to_egg(std::move(object));
   else if (o.fit != "auto" && o.fit != "off") throw Error("--fit must be 'auto', 'on' or 'off'");
+
+  // Default lift height: the paper-sized 0.2, or a tenth of a thin mesh shell,
+  // so that `strata plan --object mesh.off` works without tuning.
+  request.lift_height = o.height_given ? o.height
+                                      : std::min(PlanRequest{}.lift_height, 0.1 * object->reach(ProjectionMode::smooth).outside);
+  validate_request(request);
 
   StagedDirectory dir(o.out);  // checked before the work, so a bad --out fails fast
   const Plan plan = plan_manipulation(*object, hand, request);
@@ -107,13 +113,17 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--axis", o->axis, "rotation axis X,Y,Z (palm frame)")->capture_default_str();
   cmd->add_option("--angle", o->angle_deg, "rotation angle in degrees")->capture_default_str();
   cmd->add_option("--translate", o->translate, "object translation X,Y,Z")->capture_default_str();
-  cmd->add_option("--height", o->height, "lift height h of relocating fingertips")->capture_default_str();
+  cmd->add_option("--height", o->height, "lift height h of relocating fingertips (default: 0.2, or a tenth of a mesh's smooth shell if thinner)");
   cmd->add_option("--friction", o->friction, "Coulomb friction coefficient mu (> 0)")->capture_default_str();
   cmd->add_option("--dt", o->dt, "sampling period of trajectory.csv (s)")->capture_default_str();
   cmd->add_option("--timing", o->cubic_or_quintic, "time scaling of every flow: quintic | cubic")->capture_default_str();
   cmd->add_option("--fit", o->fit, "scale the object to the hand: auto (meshes only) | on | off")->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
-  cmd->callback([o] { run_plan(*o); });
+  CLI::Option* height = cmd->get_option("--height");
+  cmd->callback([o, height] {
+    o->height_given = height->count() > 0;
+    run_plan(*o);
+  });
 }
 
 }  // namespace strata::app

@@ -145,8 +145,10 @@ GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& po
   for (int i = 0; i < n; ++i) {
     const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(i)];
     auto& c = cands[static_cast<std::size_t>(i)];
+    // Closest mode: a home fingertip may lie far outside a mesh's thin smooth shell, and
+    // only its foot point's (u, v) is wanted here (both modes share the chart).
     const Projection pr = ctx.object.project(poses[0].R.transpose() * (homes[static_cast<std::size_t>(i)] - poses[0].p),
-                                             ProjectionMode::smooth);
+                                             ProjectionMode::closest);
     if (pr.has_uv) c.push_back(ctx.surface(Vec2(pr.coords.u, pr.coords.v)));
     c.insert(c.end(), ctx.grid.begin(), ctx.grid.end());
     scores[static_cast<std::size_t>(i)] = score_candidates(ctx, i, f.q_home, poses, c);

@@ -2,42 +2,16 @@
 
 #include <algorithm>
 
+#include "strata/fictitious/state_layout.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/planner/palm_flows.hpp"
 
 namespace strata {
-namespace {
 
-const char* const object_names[6] = {"p_x", "p_y", "p_z", "phi_x", "phi_y", "phi_z"};
-const char* const finger_names[3] = {"u_", "v_", "z_"};
+// Names and indices are the fictitious state layout's (docs/conventions.md); one definition.
+std::string coordinate_name(int index, int fingers) { return StateLayout(fingers).name(index); }
 
-}  // namespace
-
-std::string coordinate_name(int index, int fingers) {
-  require(index >= 0 && index < 6 + 3 * fingers,
-          "state coordinate " + std::to_string(index) + " is out of range for " + std::to_string(fingers) +
-              " fingers");
-  if (index < 6) return object_names[index];
-  return finger_names[(index - 6) % 3] + std::to_string((index - 6) / 3 + 1);
-}
-
-int coordinate_index(const std::string& name, int fingers) {
-  for (int k = 0; k < 6; ++k)
-    if (name == object_names[k]) return k;
-  for (int w = 0; w < 3; ++w) {
-    const std::string prefix = finger_names[w];
-    if (name.rfind(prefix, 0) == 0 && name.size() > prefix.size()) {
-      const std::string digits = name.substr(prefix.size());
-      if (std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }) &&
-          digits.size() < 6) {
-        const int i = std::stoi(digits);
-        if (i >= 1 && i <= fingers) return finger_coordinate(i - 1, w);
-      }
-    }
-  }
-  throw Error("state coordinate '" + name + "' is not one of p_x, p_y, p_z, phi_x, phi_y, phi_z, u_i, v_i, z_i (i = 1.." +
-              std::to_string(fingers) + ")");
-}
+int coordinate_index(const std::string& name, int fingers) { return StateLayout(fingers).index(name); }
 
 PlanState evaluate_segment(const Plan& plan, int k, double t) {
   const Segment& s = plan.segments.at(static_cast<std::size_t>(k));

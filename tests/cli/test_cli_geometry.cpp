@@ -98,6 +98,7 @@ TEST(CliGeometry, MeshWithoutChartProjectsWithEmptyUV) {
 struct BadCase {
   std::string name, input, args, expect_in_message;
 };
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 class CliErrors : public ::testing::TestWithParam<BadCase> {};
 

@@ -57,9 +57,23 @@ TEST(CliPlan, DefaultTaskWritesPlanTrajectoryAndFigure) {
     EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
 }
 
+TEST(CliPlan, RealMeshThroughItsSmoothChart) {
+  // CGAL's ellipsoid.off: a radial chart, fitted to the hand, lift height chosen from its shell.
+  ScratchDir dir;
+  const RunResult r = run_strata("plan --object '" STRATA_MESH_DIR "/ellipsoid.off' --angle 90 --dt 0.01 --out run", dir.path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const nlohmann::json plan = nlohmann::json::parse(slurp(dir.path / "run" / "plan.json"));
+  const auto& summary = plan["summary"];
+  EXPECT_LT(summary["final_orientation_error"].get<double>(), 1e-9);
+  EXPECT_LT(summary["final_position_error"].get<double>(), 1e-9);
+  for (const auto& s : plan["segments"]) EXPECT_GE(s["contacts"].size(), 3u);
+  EXPECT_NE(r.out.find("ellipsoid.off"), std::string::npos) << r.out;
+}
+
 struct BadPlan {
   std::string name, args, expect;
 };
+void PrintTo(const BadPlan& c, std::ostream* os) { *os << c.name; }
 class CliPlanErrors : public ::testing::TestWithParam<BadPlan> {};
 
 TEST_P(CliPlanErrors, OneLineStatusTwoNoRunDirectory) {
