@@ -88,7 +88,6 @@ MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()
     for (int v : m.faces[f]) m.vf_faces[fill[v]++] = static_cast<int>(f);
   m.build_sign();
   m.build_embree();
-  m.build_bvh();
   m.build_grid();
 }
 

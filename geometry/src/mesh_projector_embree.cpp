@@ -65,50 +65,7 @@ bool point_query_callback(RTCPointQueryFunctionArguments* args) {
   return false;
 }
 
-// Collect mode: every face within the fixed radius, with its exact distance (radius never shrinks).
-struct CollectState {
-  const detail::FaceBound* bound;
-  const std::array<Vec3, 3>* tri;
-  Vec3 p;
-  double radius, slack;
-  std::vector<std::pair<double, int>>* out;
-};
-
-bool collect_callback(RTCPointQueryFunctionArguments* args) {
-  auto* st = static_cast<CollectState*>(args->userPtr);
-  const int f = static_cast<int>(args->primID);
-  const auto& b = st->bound[f];
-  const Vec3 w = st->p - b.center;
-  const double h = b.normal.dot(w);
-  const double q2 = std::max(0.0, w.squaredNorm() - h * h);
-  double lb2 = h * h;
-  if (q2 > b.radius * b.radius) {
-    const double q = std::sqrt(q2) - b.radius;
-    lb2 += q * q;
-  }
-  const double lim = st->radius + st->slack;
-  if (lb2 > lim * lim) return false;
-  const auto tp = detail::closest_point_on_triangle(st->p, st->tri[f][0], st->tri[f][1], st->tri[f][2]);
-  const double d = (st->p - tp.point).norm();
-  if (d <= st->radius) st->out->emplace_back(d, f);
-  return false;
-}
-
 }  // namespace
-
-void MeshProjector::Impl::embree_collect(const Vec3& p, double radius, std::vector<std::pair<double, int>>& out) const {
-  const Vec3 rel = p - origin;
-  CollectState st{bound.data(), tri.data(), p, radius, 1e-13 * (radius + rel.norm() + diag), &out};
-  RTCPointQuery q;
-  q.x = static_cast<float>(rel.x());
-  q.y = static_cast<float>(rel.y());
-  q.z = static_cast<float>(rel.z());
-  q.time = 0;
-  q.radius = padded_radius(radius, 1e-6 * (rel.norm() + diag));
-  RTCPointQueryContext ctx;
-  rtcInitPointQueryContext(&ctx);
-  rtcPointQuery(scene, &q, &ctx, collect_callback, &st);
-}
 
 MeshProjector::Impl::~Impl() {
   if (scene) rtcReleaseScene(scene);

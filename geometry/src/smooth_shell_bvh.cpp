@@ -17,10 +17,6 @@ Box3 merge(const Box3& a, const Box3& b) {
   return r;
 }
 
-bool contains(const Box3& b, const Vec3& p) {
-  return (p.array() >= b.lo.array()).all() && (p.array() <= b.hi.array()).all();
-}
-
 bool overlaps(const Box3& a, const Box3& b) {
   return (a.lo.array() <= b.hi.array()).all() && (b.lo.array() <= a.hi.array()).all();
 }
@@ -76,21 +72,11 @@ void BoxBvh::build(const std::vector<Box3>& boxes) {
 }
 
 void BoxBvh::containing(const Vec3& p, const std::function<void(int)>& visit) const {
-  if (nodes_.empty()) return;
-  int stack[128];
-  int top = 0;
-  stack[top++] = 0;
-  while (top > 0) {
-    const Node& n = nodes_[stack[--top]];
-    if (!contains(n.box, p)) continue;
-    if (n.left < 0) {
-      for (int i = n.begin; i < n.end; ++i)
-        if (contains(boxes_[order_[i]], p)) visit(order_[i]);
-      continue;
-    }
-    stack[top++] = n.right;
-    stack[top++] = n.left;
-  }
+  // A box contains p exactly when it overlaps the degenerate box [p, p] (both tests are closed).
+  Box3 point;
+  point.lo = p;
+  point.hi = p;
+  overlapping(point, visit);
 }
 
 void BoxBvh::overlapping(const Box3& q, const std::function<void(int)>& visit) const {

@@ -40,14 +40,6 @@ struct WindingNode {
   int begin = 0, end = 0;     ///< leaf: range in WindingTree::order
 };
 
-/// Node of the double-precision face BVH used by the exact queries (boxes are exact: built
-/// from the double vertex coordinates, so box distance <= face distance up to rounding).
-struct BvhNode {
-  Vec3 lo, hi;
-  int first = 0;  ///< leaf: first index in Impl::bvh_faces; inner: index of the left child (right = left + 1)
-  int count = 0;  ///< leaf: number of faces (> 0); inner: 0
-};
-
 struct WindingTree {
   std::vector<WindingNode> nodes;
   std::vector<int> order;  ///< face indices, leaves hold contiguous ranges
@@ -86,11 +78,7 @@ struct MeshProjector::Impl {
   std::array<int, 3> grid_dims{1, 1, 1};
   std::vector<int> grid_face;
 
-  // Double-precision BVH over faces (internal indices), small leaves.
-  std::vector<detail::BvhNode> bvh;
-  std::vector<int> bvh_faces;
-
-  std::uint64_t id = 0;  ///< unique per projector: keys the per-thread coherence cache
+  std::uint64_t id = 0;  ///< unique per projector (keyed the former per-thread cache of closest_near)
 
   ~Impl();
 
@@ -117,9 +105,6 @@ struct MeshProjector::Impl {
   }
 
   void build_embree();
-  void build_bvh();
-  /// Same contract as embree_query, by a depth-first traversal of the double BVH (near child first).
-  void bvh_query(const Vec3& p, double radius, std::vector<detail::Candidate>& near) const;
   void build_grid();
   void build_sign();
   /// Local descent over faces sharing the closest feature, from face start.
@@ -130,11 +115,9 @@ struct MeshProjector::Impl {
   MeshPoint query(const Vec3& p, const detail::Candidate& start) const;
   /// Exact minimum over all faces within radius of p, with the tie rule; start must be one of them.
   void embree_query(const Vec3& p, double radius, std::vector<detail::Candidate>& near) const;
-  /// Every face within radius of p with its exact distance (unsorted).
-  void embree_collect(const Vec3& p, double radius, std::vector<std::pair<double, int>>& out) const;
   /// Tie rule over candidates (all faces within best + tie_tol must be present): chosen face and tie count.
   MeshPoint choose(const Vec3& p, const std::vector<detail::Candidate>& near) const;
-  /// closest_near: certified reuse of the faces around an earlier query (see mesh_projector_near.cpp).
+  /// closest_near: closest() started from the previous result's face (see mesh_projector_near.cpp).
   MeshPoint coherent(const Vec3& p, const MeshPoint& previous) const;
   /// Turns the chosen candidate into a MeshPoint (normal, sign).
   MeshPoint finish(const Vec3& p, const detail::Candidate& c, int ties) const;
