@@ -1,6 +1,7 @@
 #pragma once
 // Helpers for the chart tests: periodic differences, random barycentric coordinates and a
 // brute-force locate (every uv triangle, every periodic shift) as independent reference.
+#include "test_random.hpp"
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
@@ -23,16 +24,7 @@ inline double v_distance(const ChartDomain& d, double a, double b) {
   return std::abs(std::remainder(a - b, d.v_max - d.v_min));
 }
 
-/// Uniform random barycentric coordinates (sum 1).
-inline Vec3 random_barycentric(std::mt19937& rng) {
-  std::uniform_real_distribution<double> U(0, 1);
-  double a = U(rng), b = U(rng);
-  if (a + b > 1) {
-    a = 1 - a;
-    b = 1 - b;
-  }
-  return Vec3(1 - a - b, a, b);
-}
+using strata::test::random_barycentric;
 
 /// A face point in space.
 inline Vec3 point_on(const TriangleMesh& m, int f, const Vec3& b) {

@@ -1,6 +1,7 @@
 #pragma once
 // Test helpers for the smooth shell: an independent OFF reader, sphere meshes, and an
 // independent brute-force inverse (companion-matrix cubic roots over every nearby face).
+#include "test_random.hpp"
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -120,16 +121,7 @@ inline double bbox_diagonal(const TriangleMesh& m) {
   return (hi - lo).norm();
 }
 
-/// Uniform random barycentric coordinates in a triangle.
-inline Vec3 random_barycentric(std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(0, 1);
-  double a = u(rng), b = u(rng);
-  if (a + b > 1) {
-    a = 1 - a;
-    b = 1 - b;
-  }
-  return {1 - a - b, a, b};
-}
+using strata::test::random_barycentric;
 
 inline bool is_degenerate(const TriangleMesh& m, int f) {
   const auto& t = m.faces[f];
