@@ -1,7 +1,8 @@
-// MeshProjector: exact closest point. A descent over faces sharing the closest feature
-// gives a tight upper bound (from a grid guess or the previous result); Embree's
-// rtcPointQuery with that radius proposes every face that could be closer; each is
+// MeshProjector: exact closest point. A face near p (a grid guess or the previous result)
+// gives an upper bound; the best-first search of the distance tree (Embree-built, oriented
+// float boxes rounded outward) yields every face that could be closer; each is
 // evaluated in double precision; ties (within tie_tol) go to the smallest face index.
+#include <embree3/rtcore.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -35,39 +36,33 @@ MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()
   m.origin = m.box.center();
   const std::size_t nf = m.mesh.faces.size();
   {
-    // Morton order of face centroids (10 bits per axis) for memory locality of queries.
-    auto spread = [](std::uint64_t x) {
-      x &= 0x3ff;
-      x = (x | (x << 16)) & 0x30000ff;
-      x = (x | (x << 8)) & 0x300f00f;
-      x = (x | (x << 4)) & 0x30c30c3;
-      x = (x | (x << 2)) & 0x9249249;
-      return x;
-    };
-    std::vector<std::pair<std::uint64_t, int>> keys(nf);
-    const Vec3 ext = (m.box.hi - m.box.lo).cwiseMax(Vec3::Constant(1e-300));
-    for (std::size_t f = 0; f < nf; ++f) {
-      const auto& fv = m.mesh.faces[f];
-      const Vec3 c = (m.mesh.vertices[fv[0]] + m.mesh.vertices[fv[1]] + m.mesh.vertices[fv[2]]) / 3.0;
-      const Vec3 t = ((c - m.box.lo).cwiseQuotient(ext) * 1023.0).cwiseMax(0.0).cwiseMin(1023.0);
-      keys[f] = {spread(std::uint64_t(t.x())) | (spread(std::uint64_t(t.y())) << 1) | (spread(std::uint64_t(t.z())) << 2),
-                 static_cast<int>(f)};
+    // The distance tree (built by Embree on the input order) fixes the internal face order.
+    std::vector<std::array<Vec3, 3>> input(nf);
+    for (std::size_t f = 0; f < nf; ++f)
+      for (int k = 0; k < 3; ++k) input[f][k] = m.mesh.vertices[m.mesh.faces[f][k]];
+    const double scale = m.diag + m.box.lo.cwiseAbs().cwiseMax(m.box.hi.cwiseAbs()).maxCoeff();
+    RTCDevice device = rtcNewDevice(nullptr);
+    if (!device) throw Error("Embree: could not create a device (rtcNewDevice failed)");
+    try {
+      m.tree = detail::build_distance_tree(input, device, 1e-12 * scale, m.origin);
+    } catch (...) {
+      rtcReleaseDevice(device);
+      throw;
     }
-    std::sort(keys.begin(), keys.end());
-    m.orig_of.resize(nf);
+    rtcReleaseDevice(device);
+    m.orig_of = m.tree.order;
     m.int_of.resize(nf);
     m.faces.resize(nf);
+    m.tri.resize(nf);
     for (std::size_t i = 0; i < nf; ++i) {
-      m.orig_of[i] = keys[i].second;
-      m.int_of[keys[i].second] = static_cast<int>(i);
-      m.faces[i] = m.mesh.faces[keys[i].second];
+      m.int_of[m.orig_of[i]] = static_cast<int>(i);
+      m.faces[i] = m.mesh.faces[m.orig_of[i]];
+      m.tri[i] = input[m.orig_of[i]];
     }
   }
-  m.tri.resize(nf);
   m.bound.resize(nf);
   for (std::size_t f = 0; f < nf; ++f) {
-    auto& t = m.tri[f];
-    for (int k = 0; k < 3; ++k) t[k] = m.mesh.vertices[m.faces[f][k]];
+    const auto& t = m.tri[f];
     auto& b = m.bound[f];
     b.center = (t[0] + t[1] + t[2]) / 3.0;
     const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]);
@@ -87,7 +82,6 @@ MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()
   for (std::size_t f = 0; f < nf; ++f)
     for (int v : m.faces[f]) m.vf_faces[fill[v]++] = static_cast<int>(f);
   m.build_sign();
-  m.build_embree();
   m.build_grid();
 }
 
@@ -95,45 +89,11 @@ MeshProjector::~MeshProjector() = default;
 MeshProjector::MeshProjector(MeshProjector&&) noexcept = default;
 MeshProjector& MeshProjector::operator=(MeshProjector&&) noexcept = default;
 
-detail::Candidate MeshProjector::Impl::descend(const Vec3& p, detail::Candidate cur) const {
-  using detail::Feature;
-  // Walk to a local minimum: only faces touching the current closest feature can improve
-  // it locally; a foot point inside a face is already a local minimum.
-  for (int step = 0; step < 256 && cur.tp.feature != Feature::face; ++step) {
-    const auto& f = faces[cur.face];
-    int v = -1, w = -1;
-    switch (cur.tp.feature) {
-      case Feature::vertex_a: v = f[0]; break;
-      case Feature::vertex_b: v = f[1]; break;
-      case Feature::vertex_c: v = f[2]; break;
-      case Feature::edge_ab: v = f[0], w = f[1]; break;
-      case Feature::edge_bc: v = f[1], w = f[2]; break;
-      case Feature::edge_ca: v = f[2], w = f[0]; break;
-      case Feature::face: break;
-    }
-    detail::Candidate best = cur;
-    for (int i = vf_start[v]; i < vf_start[v + 1]; ++i) {
-      const int g = vf_faces[i];
-      if (g == cur.face) continue;
-      if (w >= 0) {
-        const auto& fg = faces[g];
-        if (fg[0] != w && fg[1] != w && fg[2] != w) continue;
-      }
-      const auto c = evaluate(p, g);
-      if (c.d2 < best.d2) best = c;
-    }
-    if (!(best.d2 < cur.d2 * (1 - 1e-12))) break;  // no real progress: local minimum (up to rounding)
-    cur = best;
-  }
-  return cur;
-}
-
 MeshPoint MeshProjector::Impl::query(const Vec3& p, const detail::Candidate& start) const {
-  const detail::Candidate local = descend(p, start);
   thread_local std::vector<detail::Candidate> near;
   near.clear();
-  embree_query(p, std::sqrt(local.d2), near);
-  if (near.empty()) near.push_back(local);  // cannot happen unless Embree misses the start face
+  search(p, std::sqrt(start.d2), near);
+  if (near.empty()) near.push_back(start);  // cannot happen: the start face is within U
   return choose(p, near);
 }
 

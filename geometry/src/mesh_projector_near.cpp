@@ -1,8 +1,8 @@
 // closest_near: coherent queries along a trajectory, with the same result as closest().
-// No state is kept between calls. The previous result only supplies a start face: the descent
-// of closest() from the better of that face and closest()'s grid guess gives a tight upper bound
-// U (the exact distance of a real face, usually the answer after 0-2 moves along a trajectory),
-// and the same Embree search with radius U then finds every face within U + tie_tol. Correctness
+// No state is kept between calls. The previous result only supplies a start face: the better of
+// that face and closest()'s grid guess gives the upper bound U (along a trajectory usually the
+// answer or its neighbour), and the same tree search with radius U then finds every face within
+// U + tie_tol; the caches are warm from the previous query. Correctness
 // never depends on the hint; a stale hint (a jump, another trajectory) only costs time, and
 // taking the grid guess too keeps the start never worse than closest()'s.
 // Why no cache: a cache of faces certified by "uncached faces are farther than R - |p - p0|"
@@ -21,10 +21,9 @@ MeshPoint MeshProjector::Impl::coherent(const Vec3& p, const MeshPoint& previous
   detail::Candidate start = evaluate(p, int_of[previous.face]);
   const detail::Candidate guess = evaluate(p, grid_guess(p));
   if (guess.d2 < start.d2) start = guess;
-  const detail::Candidate local = descend(p, start);
   near.clear();
-  embree_query(p, std::sqrt(local.d2), near);
-  if (near.empty()) near.push_back(local);  // cannot happen unless Embree misses the start face
+  search(p, std::sqrt(start.d2), near);
+  if (near.empty()) near.push_back(start);  // cannot happen: the start face is within U
   return choose(p, near);
 }
 

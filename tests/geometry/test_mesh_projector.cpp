@@ -120,6 +120,46 @@ TEST(MeshProjector, ClosestEqualsBruteForceNearAndFar) {
   }
 }
 
+// The distance tree's float boxes are rounded outward against the tree's origin; these cases
+// stress that rounding allowance: a mesh far from the coordinate origin (large coordinates,
+// small extent), a flat grid (degenerate principal axes, many exact ties), and meshes of one to
+// five faces (the root is a leaf).
+TEST(MeshProjector, ClosestIsExactOnTranslatedFlatAndTinyMeshes) {
+  TriangleMesh far = load_mesh(std::string(STRATA_MESH_DIR) + "/fandisk.off");
+  Box3 b;
+  for (const auto& v : far.vertices) b.lo = b.lo.cwiseMin(v), b.hi = b.hi.cwiseMax(v);
+  const Vec3 shift = 1e3 * b.diagonal() * Vec3(1, -2, 3).normalized();
+  for (auto& v : far.vertices) v += shift;
+  const MeshProjector shifted(far);
+  expect_matches_brute_force(shifted, near_points(shifted, 300, -0.01, 0.05, 21));
+  expect_matches_brute_force(shifted, box_points(shifted, 100, 3.0, 22));
+
+  TriangleMesh grid;  // 20 x 20 unit squares in the plane z = 0, two triangles each
+  for (int j = 0; j <= 20; ++j)
+    for (int i = 0; i <= 20; ++i) grid.vertices.emplace_back(i, j, 0);
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i) {
+      const int v = j * 21 + i;
+      grid.faces.push_back({v, v + 1, v + 22});
+      grid.faces.push_back({v, v + 22, v + 21});
+    }
+  const MeshProjector flat(grid);
+  expect_matches_brute_force(flat, box_points(flat, 300, 1.5, 23));
+  const MeshPoint above_vertex = flat.closest(Vec3(7, 9, 2.5));  // a vertex shared by six faces
+  EXPECT_EQ(above_vertex.point, Vec3(7, 9, 0));
+  EXPECT_EQ(above_vertex.signed_distance, 2.5);  // open mesh: winding number ~0, outside
+
+  for (int n = 1; n <= 5; ++n) {
+    TriangleMesh fan;  // n triangles of a fan around the origin, bent out of the plane
+    fan.vertices.emplace_back(0, 0, 0);
+    for (int k = 0; k <= n; ++k) fan.vertices.emplace_back(std::cos(0.9 * k), std::sin(0.9 * k), 0.1 * k * k);
+    for (int k = 0; k < n; ++k) fan.faces.push_back({0, k + 1, k + 2});
+    const MeshProjector tiny(fan);
+    SCOPED_TRACE(n);
+    expect_matches_brute_force(tiny, box_points(tiny, 200, 4.0, 24));
+  }
+}
+
 TEST(MeshProjector, ClosestNearEqualsClosestAlongTrajectory) {
   for (const char* name : {"armadillo.off", "camel.off", "mushroom.off"}) {
     SCOPED_TRACE(name);

@@ -1,7 +1,5 @@
 #pragma once
 // Private state of MeshProjector, shared by the mesh_projector*.cpp files.
-#include <embree3/rtcore.h>
-
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -9,6 +7,7 @@
 #include <vector>
 
 #include "closest_point_triangle.hpp"
+#include "distance_tree.hpp"
 #include "strata/geometry/mesh_projector.hpp"
 
 namespace strata {
@@ -55,8 +54,9 @@ struct MeshProjector::Impl {
   double diag = 0;
   double tie_tol = 0;  ///< faces closer than best + tie_tol are ties (smallest index wins)
 
-  // Faces are stored internally in Morton order of their centroids, so that one query touches
-  // nearby memory; orig_of / int_of translate to and from the caller's face indices.
+  // Faces are stored internally in the distance tree's leaf order, so that every tree node is a
+  // contiguous range and one query touches nearby memory; orig_of / int_of translate to and
+  // from the caller's face indices.
   std::vector<std::array<int, 3>> faces;          ///< internal order
   std::vector<int> orig_of, int_of;
   std::vector<std::array<Vec3, 3>> tri;          ///< vertex positions per face (locality)
@@ -68,10 +68,8 @@ struct MeshProjector::Impl {
   std::vector<std::array<Vec3, 3>> edge_normal;   ///< edge k of face f = (faces[f][k], faces[f][k+1])
   detail::WindingTree winding;
 
-  // Embree: float copy of the mesh relative to box centre (better float precision).
-  RTCDevice device = nullptr;
-  RTCScene scene = nullptr;
-  Vec3 origin = Vec3::Zero();
+  detail::DistanceTree tree;  ///< over internal face indices (node ranges index faces / tri)
+  Vec3 origin = Vec3::Zero();  ///< box centre: scale of the rounding allowance
 
   // Sparse grid of nearest faces for the initial radius.
   Vec3 grid_lo = Vec3::Zero(), grid_cell = Vec3::Ones();
@@ -79,8 +77,6 @@ struct MeshProjector::Impl {
   std::vector<int> grid_face;
 
   std::uint64_t id = 0;  ///< unique per projector (keyed the former per-thread cache of closest_near)
-
-  ~Impl();
 
   /// Exact evaluation of face f.
   detail::Candidate evaluate(const Vec3& p, int f) const {
@@ -104,17 +100,14 @@ struct MeshProjector::Impl {
     return std::sqrt(h * h + q * q);
   }
 
-  void build_embree();
   void build_grid();
   void build_sign();
-  /// Local descent over faces sharing the closest feature, from face start.
-  detail::Candidate descend(const Vec3& p, detail::Candidate cur) const;
   /// Nearest face of the grid cell of p (an upper bound for the distance).
   int grid_guess(const Vec3& p) const;
-  /// Exact global closest point given an upper bound (the candidate from descent).
+  /// Exact global closest point given an upper bound (a face evaluated at p).
   MeshPoint query(const Vec3& p, const detail::Candidate& start) const;
   /// Exact minimum over all faces within radius of p, with the tie rule; start must be one of them.
-  void embree_query(const Vec3& p, double radius, std::vector<detail::Candidate>& near) const;
+  void search(const Vec3& p, double radius, std::vector<detail::Candidate>& near) const;
   /// Tie rule over candidates (all faces within best + tie_tol must be present): chosen face and tie count.
   MeshPoint choose(const Vec3& p, const std::vector<detail::Candidate>& near) const;
   /// closest_near: closest() started from the previous result's face (see mesh_projector_near.cpp).

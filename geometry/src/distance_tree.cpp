@@ -1,0 +1,256 @@
+// build_distance_tree: Embree's SAH builder (rtcBuildBVH, user node layout) makes the
+// hierarchy; it is then flattened with sibling nodes adjacent (one cache line fetch per
+// visit tests both) and every node gets the smaller-volume of two boxes: one along the
+// principal axes of its vertices, one axis-aligned; stored in float, rounded outward.
+#include <embree3/rtcore.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Eigenvalues>
+#include <new>
+
+#include "internal/distance_tree.hpp"
+#include "strata/geometry/error.hpp"
+
+namespace strata::detail {
+namespace {
+
+constexpr unsigned kMaxLeaf = 4;  // faces per leaf: a leaf test is a few exact triangle distances
+
+// The binary tree as Embree builds it, flattened (siblings adjacent), and its fitted boxes.
+struct BinaryNode {
+  int child = -1;          // first of two adjacent children; -1 for a leaf
+  int begin = 0, end = 0;  // faces [begin, end) in tree order
+};
+struct Box {
+  float center[3], half[3], axes[9];
+};
+struct BinaryTree {
+  std::vector<BinaryNode> nodes;
+  std::vector<int> order;
+};
+
+struct BuildNode {
+  bool leaf;
+};
+struct BuildInner : BuildNode {
+  BuildNode* child[2];
+  unsigned count;
+};
+struct BuildLeaf : BuildNode {
+  unsigned count;
+  unsigned prim[kMaxLeaf];
+};
+
+void* create_node(RTCThreadLocalAllocator alloc, unsigned int, void*) {
+  auto* n = new (rtcThreadLocalAlloc(alloc, sizeof(BuildInner), 16)) BuildInner;
+  n->leaf = false;
+  n->count = 0;
+  n->child[0] = n->child[1] = nullptr;
+  return n;
+}
+
+void set_children(void* node, void** children, unsigned int count, void*) {
+  auto* n = static_cast<BuildInner*>(node);
+  n->count = count;
+  for (unsigned k = 0; k < count && k < 2; ++k) n->child[k] = static_cast<BuildNode*>(children[k]);
+}
+
+void set_bounds(void*, const RTCBounds**, unsigned int, void*) {}  // boxes are fitted in double afterwards
+
+void* create_leaf(RTCThreadLocalAllocator alloc, const RTCBuildPrimitive* prims, size_t count, void*) {
+  auto* n = new (rtcThreadLocalAlloc(alloc, sizeof(BuildLeaf), 16)) BuildLeaf;
+  n->leaf = true;
+  n->count = static_cast<unsigned>(std::min<size_t>(count, kMaxLeaf));
+  for (unsigned k = 0; k < n->count; ++k) n->prim[k] = prims[k].primID;
+  return n;
+}
+
+void flatten(const BuildNode* b, int index, BinaryTree& tree) {
+  tree.nodes[index].begin = static_cast<int>(tree.order.size());
+  if (b->leaf) {
+    const auto* l = static_cast<const BuildLeaf*>(b);
+    for (unsigned k = 0; k < l->count; ++k) tree.order.push_back(static_cast<int>(l->prim[k]));
+  } else {
+    const auto* n = static_cast<const BuildInner*>(b);
+    if (n->count == 1) {  // a single child carries no bound of its own
+      flatten(n->child[0], index, tree);
+      return;
+    }
+    const int c = static_cast<int>(tree.nodes.size());
+    tree.nodes.resize(c + 2);
+    tree.nodes[index].child = c;
+    flatten(n->child[0], c, tree);
+    flatten(n->child[1], c + 1, tree);
+  }
+  tree.nodes[index].end = static_cast<int>(tree.order.size());
+}
+
+// Padded half extents (in double) of the points along the rows of `axes` about the box's own
+// centre, which is returned in `center`; the product of the extents ranks candidate frames.
+double fit(const std::vector<Vec3>& pts, const Eigen::Matrix3d& axes, double pad, Vec3& center, Vec3& half) {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& v : pts) {
+    const Vec3 l = axes * v;
+    lo = lo.cwiseMin(l), hi = hi.cwiseMax(l);
+  }
+  half = 0.5 * (hi - lo) + Vec3::Constant(pad);
+  center = axes.transpose() * (0.5 * (lo + hi));
+  return half.prod();
+}
+
+float round_up(double x) {
+  float f = static_cast<float>(x);
+  if (static_cast<double>(f) < x) f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  return f;
+}
+
+// The node's box: the smaller of a principal-axes box and an axis-aligned one, then stored in
+// float. The float axes and centre are taken as exact values and the extents recomputed
+// against them in double, so the float box contains every vertex (up to `pad`).
+Box fit_node(const BinaryNode& node, const std::vector<std::array<Vec3, 3>>& tri,
+                    const std::vector<int>& order, double pad, const Vec3& origin) {
+  std::vector<Vec3> pts;
+  pts.reserve(3 * (node.end - node.begin));
+  for (int i = node.begin; i < node.end; ++i)
+    for (const auto& v : tri[order[i]]) pts.push_back(v - origin);
+  Vec3 mean = Vec3::Zero();
+  for (const auto& v : pts) mean += v;
+  mean /= static_cast<double>(pts.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const auto& v : pts) cov += (v - mean) * (v - mean).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  Vec3 center, half;
+  const double aligned = fit(pts, axes, pad, center, half);
+  if (eig.info() == Eigen::Success) {
+    Eigen::Matrix3d principal = eig.eigenvectors().transpose();
+    principal.row(2) = principal.row(0).cross(principal.row(1));
+    Vec3 c2, h2;
+    if (fit(pts, principal, pad, c2, h2) < aligned) axes = principal, center = c2;
+  }
+  Box out{};
+  Eigen::Matrix3d axes_f;
+  Vec3 center_f;
+  for (int r = 0; r < 3; ++r) {
+    out.center[r] = static_cast<float>(center[r]);
+    center_f[r] = out.center[r];
+    for (int c = 0; c < 3; ++c) out.axes[3 * r + c] = static_cast<float>(axes(r, c)), axes_f(r, c) = out.axes[3 * r + c];
+  }
+  Vec3 reach = Vec3::Zero();
+  for (const auto& v : pts) reach = reach.cwiseMax((axes_f * (v - center_f)).cwiseAbs());
+  for (int r = 0; r < 3; ++r) out.half[r] = round_up(reach[r] * (1 + 1e-12) + pad);
+  return out;
+}
+
+// Collapses the binary subtree at b into wide node `w`: the children are the binary node's
+// descendants obtained by repeatedly opening the inner child with the largest box, up to four.
+void collapse(const BinaryTree& bin, const std::vector<Box>& boxes, int b, int w, DistanceTree& out) {
+  std::vector<int> kids{bin.nodes[b].child, bin.nodes[b].child + 1};
+  while (kids.size() < 4) {
+    int open = -1;
+    float widest = -1;
+    for (std::size_t k = 0; k < kids.size(); ++k) {
+      const auto& h = boxes[kids[k]].half;
+      if (bin.nodes[kids[k]].child >= 0 && h[0] + h[1] + h[2] > widest) widest = h[0] + h[1] + h[2], open = static_cast<int>(k);
+    }
+    if (open < 0) break;
+    const int c = bin.nodes[kids[open]].child;
+    kids[open] = c;
+    kids.push_back(c + 1);
+  }
+  WideNode node;
+  node.count = static_cast<int>(kids.size());
+  for (int k = 0; k < 4; ++k) {
+    const Box& box = boxes[kids[std::min<std::size_t>(k, kids.size() - 1)]];  // unused lanes repeat a box
+    node.cx[k] = box.center[0], node.cy[k] = box.center[1], node.cz[k] = box.center[2];
+    node.hx[k] = box.half[0], node.hy[k] = box.half[1], node.hz[k] = box.half[2];
+    for (int r = 0; r < 9; ++r) node.a[r][k] = box.axes[r];
+    node.child[k] = -1;
+  }
+  std::vector<std::pair<int, int>> inner;  // (lane, binary node) still to collapse
+  for (int k = 0; k < node.count; ++k) {
+    const auto& bn = bin.nodes[kids[k]];
+    if (bn.child < 0) node.child[k] = ~(bn.begin << 3 | (bn.end - bn.begin));
+    else inner.emplace_back(k, kids[k]);
+  }
+  for (const auto& [k, c] : inner) {
+    node.child[k] = static_cast<int>(out.nodes.size());
+    out.nodes.emplace_back();
+  }
+  out.nodes[w] = node;
+  for (const auto& [k, c] : inner) collapse(bin, boxes, c, out.nodes[w].child[k], out);
+}
+
+}  // namespace
+
+DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, void* device, double pad,
+                                 const Vec3& origin) {
+  const std::size_t nf = tri.size();
+  if (nf >= (std::size_t{1} << 28)) throw Error("closest-point hierarchy: more than 2^28 faces are not supported");
+  BinaryTree bin;
+  bin.nodes.resize(1);
+  bin.order.reserve(nf);
+  std::vector<RTCBuildPrimitive> prims(nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    Vec3 lo = tri[f][0].cwiseMin(tri[f][1]).cwiseMin(tri[f][2]);
+    Vec3 hi = tri[f][0].cwiseMax(tri[f][1]).cwiseMax(tri[f][2]);
+    auto& p = prims[f];
+    p.lower_x = static_cast<float>(lo.x()), p.lower_y = static_cast<float>(lo.y()), p.lower_z = static_cast<float>(lo.z());
+    p.upper_x = static_cast<float>(hi.x()), p.upper_y = static_cast<float>(hi.y()), p.upper_z = static_cast<float>(hi.z());
+    p.geomID = 0;
+    p.primID = static_cast<unsigned>(f);
+  }
+  if (nf <= kMaxLeaf) {
+    for (std::size_t f = 0; f < nf; ++f) bin.order.push_back(static_cast<int>(f));
+    bin.nodes[0].end = static_cast<int>(nf);
+  } else {
+    RTCBVH bvh = rtcNewBVH(static_cast<RTCDevice>(device));
+    RTCBuildArguments args = rtcDefaultBuildArguments();
+    args.buildQuality = RTC_BUILD_QUALITY_MEDIUM;
+    args.maxBranchingFactor = 2;
+    args.maxDepth = 48;
+    args.maxLeafSize = kMaxLeaf;
+    args.intersectionCost = 0.3f;  // vs traversal cost 1: fuller leaves, fewer wide nodes per query
+    args.bvh = bvh;
+    args.primitives = prims.data();
+    args.primitiveCount = nf;
+    args.primitiveArrayCapacity = nf;
+    args.createNode = create_node;
+    args.setNodeChildren = set_children;
+    args.setNodeBounds = set_bounds;
+    args.createLeaf = create_leaf;
+    const auto* root = static_cast<const BuildNode*>(rtcBuildBVH(&args));
+    if (!root) {
+      rtcReleaseBVH(bvh);
+      throw Error("Embree: building the closest-point hierarchy failed (rtcBuildBVH)");
+    }
+    flatten(root, 0, bin);
+    rtcReleaseBVH(bvh);  // frees every node the callbacks allocated
+  }
+  if (bin.order.size() != nf) throw Error("Embree: the closest-point hierarchy lost faces (rtcBuildBVH)");
+  std::vector<Box> boxes(bin.nodes.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bin.nodes.size(), 16), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) boxes[i] = fit_node(bin.nodes[i], tri, bin.order, pad, origin);
+  });
+  DistanceTree tree;
+  tree.origin = origin;
+  tree.order = std::move(bin.order);
+  tree.nodes.emplace_back();
+  if (bin.nodes[0].child < 0) {  // a single leaf: one lane
+    WideNode& n = tree.nodes[0];
+    const Box& box = boxes[0];
+    n.count = 1;
+    for (int k = 0; k < 4; ++k) {
+      n.cx[k] = box.center[0], n.cy[k] = box.center[1], n.cz[k] = box.center[2];
+      n.hx[k] = box.half[0], n.hy[k] = box.half[1], n.hz[k] = box.half[2];
+      for (int r = 0; r < 9; ++r) n.a[r][k] = box.axes[r];
+      n.child[k] = ~(0 << 3 | static_cast<int>(nf));
+    }
+  } else {
+    tree.nodes.reserve(bin.nodes.size() / 2 + 1);
+    collapse(bin, boxes, 0, 0, tree);
+  }
+  return tree;
+}
+
+}  // namespace strata::detail

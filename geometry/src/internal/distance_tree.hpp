@@ -1,0 +1,87 @@
+#pragma once
+// Bounding-volume hierarchy for exact closest-point search. Embree's SAH builder
+// (rtcBuildBVH) decides a binary hierarchy; every node then gets an oriented bounding box
+// fitted to its triangles, and the tree is collapsed to 4 children per node. Oriented boxes hug flat patches, so a query far
+// above a surface prunes the patch beside its foot point, which axis-aligned float boxes
+// (Embree's own scene BVH) cannot: that is where most of a point query's time goes.
+#include <Eigen/Core>
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "strata/geometry/types.hpp"
+
+namespace strata::detail {
+
+/// A node of the 4-wide tree as queries read it: four oriented boxes in float, structure of
+/// arrays so that one SSE pass bounds all four children. Each box contains its subtree's
+/// triangles exactly (centre relative to the tree's origin, extents rounded outward).
+struct alignas(64) WideNode {
+  float cx[4], cy[4], cz[4];  ///< box centres
+  float hx[4], hy[4], hz[4];  ///< half extents along the box's axes
+  float a[9][4];              ///< axes, row-major per lane: a[3 r + c][lane]
+  int child[4];               ///< >= 0: wide node index; < 0: leaf, ~child = first face << 3 | face count
+  int count = 0;              ///< lanes in use (1..4)
+};
+
+/// Lower bounds of the distance from q (relative to the tree's origin, in float; q_scale = |q|_1)
+/// to the triangles of each lane of n. The float rounding error is bounded and subtracted:
+/// with d = q - centre, the error of the box distance is below 4e-6 (|q|_1 + |d|_1 + |half|_1),
+/// and the float axes are orthonormal to 1e-6, hence the factor (1 - 4e-6).
+inline void wide_lower_bounds(const WideNode& n, const float q[3], float q_scale, float out[4]) {
+#if defined(__SSE2__)
+  const __m128 sign = _mm_set1_ps(-0.0f);
+  const __m128 d0 = _mm_sub_ps(_mm_set1_ps(q[0]), _mm_load_ps(n.cx));
+  const __m128 d1 = _mm_sub_ps(_mm_set1_ps(q[1]), _mm_load_ps(n.cy));
+  const __m128 d2 = _mm_sub_ps(_mm_set1_ps(q[2]), _mm_load_ps(n.cz));
+  auto row = [&](int r) {
+    return _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(n.a[3 * r]), d0), _mm_mul_ps(_mm_load_ps(n.a[3 * r + 1]), d1)),
+                      _mm_mul_ps(_mm_load_ps(n.a[3 * r + 2]), d2));
+  };
+  const __m128 h0 = _mm_load_ps(n.hx), h1 = _mm_load_ps(n.hy), h2 = _mm_load_ps(n.hz);
+  const __m128 zero = _mm_setzero_ps();
+  const __m128 o0 = _mm_max_ps(_mm_sub_ps(_mm_andnot_ps(sign, row(0)), h0), zero);
+  const __m128 o1 = _mm_max_ps(_mm_sub_ps(_mm_andnot_ps(sign, row(1)), h1), zero);
+  const __m128 o2 = _mm_max_ps(_mm_sub_ps(_mm_andnot_ps(sign, row(2)), h2), zero);
+  const __m128 dist = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(o0, o0), _mm_mul_ps(o1, o1)), _mm_mul_ps(o2, o2)));
+  const __m128 scale = _mm_add_ps(
+      _mm_add_ps(_mm_set1_ps(q_scale), _mm_add_ps(_mm_add_ps(_mm_andnot_ps(sign, d0), _mm_andnot_ps(sign, d1)),
+                                                  _mm_andnot_ps(sign, d2))),
+      _mm_add_ps(_mm_add_ps(h0, h1), h2));
+  _mm_storeu_ps(out, _mm_sub_ps(_mm_mul_ps(dist, _mm_set1_ps(1 - 4e-6f)), _mm_mul_ps(scale, _mm_set1_ps(4e-6f))));
+#else
+  for (int k = 0; k < 4; ++k) {
+    const float d[3] = {q[0] - n.cx[k], q[1] - n.cy[k], q[2] - n.cz[k]};
+    const float h[3] = {n.hx[k], n.hy[k], n.hz[k]};
+    float s = 0, scale = q_scale;
+    for (int r = 0; r < 3; ++r) {
+      const float l = n.a[3 * r][k] * d[0] + n.a[3 * r + 1][k] * d[1] + n.a[3 * r + 2][k] * d[2];
+      const float o = std::max(std::abs(l) - h[r], 0.0f);
+      s += o * o;
+      scale += std::abs(d[r]) + h[r];
+    }
+    out[k] = std::sqrt(s) * (1 - 4e-6f) - 4e-6f * scale;
+  }
+#endif
+}
+
+/// The hierarchy over a face set. Faces are renumbered so that every node covers a
+/// contiguous range: order[i] is the input index of the i-th face in tree order.
+struct DistanceTree {
+  std::vector<WideNode> nodes;  ///< nodes[0] is the root
+  Vec3 origin = Vec3::Zero();   ///< box centres are relative to it
+  std::vector<int> order;
+};
+
+/// Builds the tree over the triangles (input order); `device` is an Embree RTCDevice.
+/// Every box contains its triangles up to a padding of `pad` (absolute); packed nodes are
+/// relative to `origin`.
+DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, void* device, double pad,
+                                 const Vec3& origin);
+
+}  // namespace strata::detail

@@ -1,0 +1,105 @@
+// The search of MeshProjector: every face that could be closer than an upper bound is found
+// in the distance tree (Embree-built hierarchy with oriented boxes fitted in double, see
+// internal/distance_tree.hpp) and evaluated exactly; nothing is rounded to float, so the
+// only allowance is for double rounding of the lower bounds.
+#include <tbb/parallel_for.h>
+
+#include <cmath>
+
+#include "internal/mesh_projector_impl.hpp"
+
+namespace strata {
+
+void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detail::Candidate>& near) const {
+  // Best-first by stack: a node's children that can hold a face within reach are pushed
+  // farthest first, so the nearest is opened next and `best` shrinks early; each entry keeps its
+  // bound, re-checked on pop. Box bounds are float with their rounding error subtracted
+  // (distance_tree.hpp), face bounds double with `slack`: no face that could be closer is cut.
+  struct Entry {
+    int code;  ///< >= 0: wide node; < 0: leaf (~code = first face << 3 | count)
+    float lb;  ///< lower bound of the distance to its faces
+  };
+  std::array<Entry, 256> stack;  // <= 3 pending siblings per level, depth <= 48
+  int top = 0;
+  double best = radius;
+  const double slack = 1e-13 * ((p - origin).norm() + radius + diag);
+  auto reach = [&] { return best + tie_tol + slack; };
+  const Vec3 rel = p - tree.origin;
+  const float q[3] = {static_cast<float>(rel.x()), static_cast<float>(rel.y()), static_cast<float>(rel.z())};
+  const float q_scale = std::abs(q[0]) + std::abs(q[1]) + std::abs(q[2]);
+  stack[top++] = {0, 0.0f};
+  while (top > 0) {
+    const Entry e = stack[--top];
+    if (e.lb > reach()) continue;
+    if (e.code < 0) {
+      const int begin = ~e.code >> 3, end = begin + (~e.code & 7);
+      for (int f = begin; f < end; ++f) {
+        if (lower_bound(p, f) > reach()) continue;
+        const detail::Candidate c = evaluate(p, f);
+        const double d = std::sqrt(c.d2);
+        if (d > best + tie_tol) continue;
+        near.push_back(c);
+        if (d < best) {
+          best = d;
+          const double keep = d + tie_tol;
+          std::erase_if(near, [&](const detail::Candidate& k) { return std::sqrt(k.d2) > keep; });
+        }
+      }
+      continue;
+    }
+    const auto& n = tree.nodes[e.code];
+    float lb[4];
+    detail::wide_lower_bounds(n, q, q_scale, lb);
+    const double r = reach();
+    Entry kids[4];
+    int m = 0;
+    for (int k = 0; k < n.count; ++k) {
+      if (lb[k] > r) continue;
+      Entry x{n.child[k], lb[k]};
+      int i = m++;
+      for (; i > 0 && kids[i - 1].lb < x.lb; --i) kids[i] = kids[i - 1];  // descending bound
+      kids[i] = x;
+    }
+    for (int k = 0; k < m; ++k) stack[top++] = kids[k];
+  }
+}
+
+void MeshProjector::Impl::build_grid() {
+  // Cells of a box slightly larger than the mesh; each stores the face nearest its centre,
+  // which bounds the distance of any query in the cell (descent then tightens the bound).
+  const Vec3 margin = Vec3::Constant(0.05 * diag);
+  grid_lo = box.lo - margin;
+  const Vec3 ext = (box.hi + margin) - grid_lo;
+  const double cell = ext.maxCoeff() / 32.0;
+  for (int k = 0; k < 3; ++k) grid_dims[k] = std::max(1, static_cast<int>(std::ceil(ext[k] / cell)));
+  grid_cell = Vec3::Constant(cell);
+  const int n = grid_dims[0] * grid_dims[1] * grid_dims[2];
+  grid_face.assign(n, 0);
+  tbb::parallel_for(tbb::blocked_range<int>(0, n, 64), [&](const tbb::blocked_range<int>& r) {
+    std::vector<detail::Candidate> near;
+    for (int i = r.begin(); i != r.end(); ++i) {
+      const int ix = i % grid_dims[0], iy = (i / grid_dims[0]) % grid_dims[1], iz = i / (grid_dims[0] * grid_dims[1]);
+      const Vec3 c = grid_lo + Vec3(ix + 0.5, iy + 0.5, iz + 0.5).cwiseProduct(grid_cell);
+      const auto start = evaluate(c, 0);
+      near.clear();
+      near.push_back(start);
+      search(c, std::sqrt(start.d2), near);
+      int best = near.front().face;
+      double bd = near.front().d2;
+      for (const auto& k : near)
+        if (k.d2 < bd) bd = k.d2, best = k.face;
+      grid_face[i] = best;
+    }
+  });
+}
+
+int MeshProjector::Impl::grid_guess(const Vec3& p) const {
+  int idx[3];
+  for (int k = 0; k < 3; ++k) {
+    const double t = (p[k] - grid_lo[k]) / grid_cell[k];
+    idx[k] = t <= 0 ? 0 : t >= grid_dims[k] - 1 ? grid_dims[k] - 1 : static_cast<int>(t);
+  }
+  return grid_face[idx[0] + grid_dims[0] * (idx[1] + grid_dims[1] * idx[2])];
+}
+
+}  // namespace strata
