@@ -83,6 +83,7 @@ MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()
     for (int v : m.faces[f]) m.vf_faces[fill[v]++] = static_cast<int>(f);
   m.build_sign();
   m.build_grid();
+  m.build_side_labels();  // uses the search
 }
 
 MeshProjector::~MeshProjector() = default;
@@ -130,7 +131,7 @@ MeshPoint MeshProjector::Impl::finish(const Vec3& p, const detail::Candidate& c,
   if (rule == SignRule::pseudo_normal) {
     inside = (p - r.point).dot(pn) < 0;
   } else {
-    inside = winding_number(p) > 0.5;
+    inside = inside_by_winding(p, c, pn);
   }
   if (d > 0) {
     r.signed_distance = inside ? -d : d;

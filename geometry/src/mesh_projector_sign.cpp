@@ -2,9 +2,13 @@
 // closest feature. Other meshes: generalised winding number (Jacobson et al. 2013), inside
 // iff w > 1/2, evaluated with a cluster hierarchy (Barill et al. 2018): exact solid angles
 // near p, the dipole (vector area) of a cluster when p is farther than kFarFactor radii.
+// On closed, manifold, oriented meshes that self-intersect, w is an integer off the surface
+// and constant on each side of a face that no other face cuts; such faces carry that integer
+// (a label), so most queries need no w at all (build_side_labels).
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <queue>
 
 #include "internal/mesh_projector_impl.hpp"
 
@@ -141,6 +145,86 @@ double MeshProjector::Impl::winding_number(const Vec3& p) const {
     }
   }
   return omega / (4 * std::numbers::pi);
+}
+
+}  // namespace strata
+
+namespace strata {
+
+void MeshProjector::Impl::build_side_labels() {
+  side_label.clear();
+  vertex_labelled.clear();
+  if (rule != SignRule::winding_number || !report.closed() || !report.manifold() || report.misoriented_edges != 0)
+    return;
+  const std::size_t nf = faces.size();
+  std::vector<char> defect(nf, 0);
+  for (int f : report.self_intersecting_faces) defect[int_of[f]] = 1;
+  for (std::size_t f = 0; f < nf; ++f)
+    if (face_normal[f].squaredNorm() == 0) defect[f] = 1;
+  side_label.assign(nf, kNoLabel);
+  // Faces that share an edge and are not cut by another face bound the same region on their
+  // outer side (manifold, consistently oriented), so one w per edge-connected patch suffices.
+  auto neighbour = [&](int f, int k) {
+    const int a = faces[f][k], b = faces[f][(k + 1) % 3];
+    for (int i = vf_start[a]; i < vf_start[a + 1]; ++i) {
+      const int g = vf_faces[i];
+      if (g != f && (faces[g][0] == b || faces[g][1] == b || faces[g][2] == b)) return g;
+    }
+    return -1;
+  };
+  std::vector<int> patch;
+  for (std::size_t seed = 0; seed < nf; ++seed) {
+    if (defect[seed] || side_label[seed] != kNoLabel) continue;
+    patch.assign(1, static_cast<int>(seed));
+    side_label[seed] = 0;  // visited; the value is set below
+    for (std::size_t i = 0; i < patch.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        const int g = neighbour(patch[i], k);
+        if (g >= 0 && !defect[g] && side_label[g] == kNoLabel) side_label[g] = 0, patch.push_back(g);
+      }
+    // w just outside the seed's centroid, at a height where the seed is still the closest face.
+    int label = kNoLabel;
+    const auto& t = tri[seed];
+    const Vec3 c = (t[0] + t[1] + t[2]) / 3.0;
+    for (double h = 1e-6 * diag; h > 1e-12 * diag && label == kNoLabel; h *= 1e-2) {
+      const Vec3 q = c + h * face_normal[seed];
+      const detail::Candidate own = evaluate(q, static_cast<int>(seed));
+      thread_local std::vector<detail::Candidate> near;
+      near.clear();
+      search(q, std::sqrt(own.d2), near);
+      bool alone = true;
+      for (const auto& k : near) alone = alone && (k.face == static_cast<int>(seed) || k.d2 > own.d2);
+      if (!alone) continue;
+      const double w = winding_number(q);
+      if (std::abs(w - std::round(w)) < 0.25) label = static_cast<int>(std::lround(w));
+    }
+    for (int f : patch) side_label[f] = label;
+  }
+  vertex_labelled.assign(mesh.vertices.size(), 1);
+  for (std::size_t f = 0; f < nf; ++f)
+    if (side_label[f] == kNoLabel)
+      for (int v : faces[f]) vertex_labelled[v] = 0;
+}
+
+bool MeshProjector::Impl::inside_by_winding(const Vec3& p, const detail::Candidate& c, const Vec3& pseudo) const {
+  using detail::Feature;
+  if (!side_label.empty()) {
+    const auto& f = faces[c.face];
+    bool usable = false;
+    switch (c.tp.feature) {
+      case Feature::face: usable = side_label[c.face] != kNoLabel; break;
+      case Feature::edge_ab: usable = vertex_labelled[f[0]] && vertex_labelled[f[1]]; break;
+      case Feature::edge_bc: usable = vertex_labelled[f[1]] && vertex_labelled[f[2]]; break;
+      case Feature::edge_ca: usable = vertex_labelled[f[2]] && vertex_labelled[f[0]]; break;
+      case Feature::vertex_a: usable = vertex_labelled[f[0]]; break;
+      case Feature::vertex_b: usable = vertex_labelled[f[1]]; break;
+      case Feature::vertex_c: usable = vertex_labelled[f[2]]; break;
+    }
+    // The ball around p up to its foot holds no surface, so p is on the foot's outer side (w =
+    // label) or inner side (w = label + 1), which the local pseudo-normal tells apart.
+    if (usable) return side_label[c.face] + ((p - c.tp.point).dot(pseudo) < 0 ? 1 : 0) > 0;
+  }
+  return winding_number(p) > 0.5;
 }
 
 }  // namespace strata

@@ -104,15 +104,22 @@ std::size_t count_non_manifold_vertices(const TriangleMesh& mesh) {
 
 // A CGAL Surface_mesh of the triangles; non-manifold or misoriented soups are first made
 // orientable by CGAL (orient_polygon_soup duplicates the offending vertices).
-SurfaceMesh to_surface_mesh(const TriangleMesh& mesh) {
+// kept[i] is the index in `mesh` of the surface mesh's face i (faces with a repeated vertex are
+// left out).
+SurfaceMesh to_surface_mesh(const TriangleMesh& mesh, std::vector<int>& kept) {
   std::vector<Point> points;
   points.reserve(mesh.vertices.size());
   for (const auto& v : mesh.vertices) points.emplace_back(v.x(), v.y(), v.z());
   std::vector<std::array<std::size_t, 3>> polygons;
   polygons.reserve(mesh.faces.size());
-  for (const auto& f : mesh.faces)
-    if (f[0] != f[1] && f[1] != f[2] && f[2] != f[0])
+  kept.clear();
+  for (std::size_t i = 0; i < mesh.faces.size(); ++i) {
+    const auto& f = mesh.faces[i];
+    if (f[0] != f[1] && f[1] != f[2] && f[2] != f[0]) {
       polygons.push_back({std::size_t(f[0]), std::size_t(f[1]), std::size_t(f[2])});
+      kept.push_back(static_cast<int>(i));
+    }
+  }
   if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) PMP::orient_polygon_soup(points, polygons);
   SurfaceMesh sm;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, sm);
@@ -145,7 +152,8 @@ MeshReport validate_mesh(const TriangleMesh& mesh) {
       ++r.degenerate_faces;
   }
 
-  SurfaceMesh sm = to_surface_mesh(mesh);
+  std::vector<int> kept;
+  SurfaceMesh sm = to_surface_mesh(mesh, kept);
   {
     auto component = sm.add_property_map<SurfaceMesh::Face_index, std::size_t>("f:component", 0).first;
     r.components = PMP::connected_components(sm, component);
@@ -154,6 +162,17 @@ MeshReport validate_mesh(const TriangleMesh& mesh) {
     std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
     PMP::self_intersections<CGAL::Parallel_if_available_tag>(faces(sm), sm, std::back_inserter(pairs));
     r.self_intersecting_pairs = pairs.size();
+    // Faces are added in polygon order, so face index i of sm is kept[i]; if CGAL dropped a
+    // polygon the mapping is unknown and every face is listed (users treat them as suspect).
+    const bool mapped = sm.number_of_faces() == kept.size();
+    for (const auto& [f, g] : pairs)
+      for (auto h : {f, g})
+        if (mapped) r.self_intersecting_faces.push_back(kept[static_cast<std::size_t>(h)]);
+    if (!mapped && !pairs.empty())
+      for (std::size_t i = 0; i < mesh.faces.size(); ++i) r.self_intersecting_faces.push_back(static_cast<int>(i));
+    std::sort(r.self_intersecting_faces.begin(), r.self_intersecting_faces.end());
+    r.self_intersecting_faces.erase(std::unique(r.self_intersecting_faces.begin(), r.self_intersecting_faces.end()),
+                                    r.self_intersecting_faces.end());
   }
 
   if (r.closed() && r.manifold() && r.misoriented_edges == 0) {

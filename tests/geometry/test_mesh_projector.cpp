@@ -277,6 +277,51 @@ TEST(MeshProjector, WindingNumberMatchesExactSumAndSide) {
     if ((p - mush.bounds().center()).norm() > 3 * mush.bounds().diagonal()) EXPECT_NEAR(mush.winding_number(p), 0.0, 1e-2);
 }
 
+// cow and camel are closed, manifold and oriented but self-intersect: their side of z comes
+// from per-face labels (an integer w just outside each face no other face cuts). It must agree
+// with the exact O(F) winding number everywhere off the surface, including deep inside overlaps.
+TEST(MeshProjector, SelfIntersectingClosedMeshesAgreeWithTheExactWindingNumber) {
+  for (const char* name : {"cow.off", "camel.off"}) {
+    SCOPED_TRACE(name);
+    const MeshProjector& proj = projector(name);
+    ASSERT_EQ(proj.sign_rule(), SignRule::winding_number);
+    ASSERT_GT(proj.report().self_intersecting_faces.size(), 0u);
+    ASSERT_LE(proj.report().self_intersecting_faces.size(), 2 * proj.report().self_intersecting_pairs);
+    const auto& m = proj.mesh();
+    auto exact = [&](const Vec3& p) {
+      double w = 0;
+      for (const auto& f : m.faces) {
+        const Vec3 a = m.vertices[f[0]] - p, b = m.vertices[f[1]] - p, c = m.vertices[f[2]] - p;
+        const double la = a.norm(), lb = b.norm(), lc = c.norm();
+        w += 2 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+      }
+      return w / (4 * std::numbers::pi);
+    };
+    auto pts = near_points(proj, 1500, -0.02, 0.02, 51);
+    const auto in_box = box_points(proj, 300, 1.0, 52);
+    pts.insert(pts.end(), in_box.begin(), in_box.end());
+    // Points next to the self-intersections, where the labels do not apply and w decides.
+    const auto& faces_cut = proj.report().self_intersecting_faces;
+    for (std::size_t i = 0; i < faces_cut.size(); i += 3) {
+      const auto& f = m.faces[faces_cut[i]];
+      const Vec3 c = (m.vertices[f[0]] + m.vertices[f[1]] + m.vertices[f[2]]) / 3.0;
+      const Vec3 n = (m.vertices[f[1]] - m.vertices[f[0]]).cross(m.vertices[f[2]] - m.vertices[f[0]]).normalized();
+      pts.push_back(c + 1e-3 * proj.bounds().diagonal() * n);
+      pts.push_back(c - 1e-3 * proj.bounds().diagonal() * n);
+    }
+    int inside = 0;
+    for (const auto& p : pts) {
+      const MeshPoint r = proj.closest(p);
+      if (std::abs(r.signed_distance) < 1e-9 * proj.bounds().diagonal()) continue;
+      const double we = exact(p);
+      ASSERT_NEAR(we, std::round(we), 1e-6) << "closed mesh: w is an integer off the surface";
+      ASSERT_EQ(r.signed_distance < 0, we > 0.5) << "p = " << p.transpose() << ", w = " << we;
+      inside += we > 0.5;
+    }
+    EXPECT_GT(inside, 300);  // both sides are exercised
+  }
+}
+
 TEST(MeshProjector, TiesGoToTheSmallestFaceIndex) {
   // Cube [-1, 1]^3, 12 triangles: its centre is at distance 1 from all six squares.
   TriangleMesh m;

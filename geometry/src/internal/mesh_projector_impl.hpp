@@ -67,6 +67,11 @@ struct MeshProjector::Impl {
   std::vector<Vec3> face_normal, vertex_normal;
   std::vector<std::array<Vec3, 3>> edge_normal;   ///< edge k of face f = (faces[f][k], faces[f][k+1])
   detail::WindingTree winding;
+  // Closed, manifold, oriented meshes that self-intersect: w is an integer off the surface, so
+  // the side of p is read from the face's label, w just outside it (build_side_labels).
+  static constexpr int kNoLabel = std::numeric_limits<int>::min();
+  std::vector<int> side_label;       ///< per internal face; kNoLabel near a defect (or empty: unused)
+  std::vector<char> vertex_labelled; ///< every incident face has a label
 
   detail::DistanceTree tree;  ///< over internal face indices (node ranges index faces / tri)
   Vec3 origin = Vec3::Zero();  ///< box centre: scale of the rounding allowance
@@ -102,6 +107,9 @@ struct MeshProjector::Impl {
 
   void build_grid();
   void build_sign();
+  void build_side_labels();
+  /// Inside test by the winding-number rule: face labels where they apply, else w(p) > 1/2.
+  bool inside_by_winding(const Vec3& p, const detail::Candidate& c, const Vec3& pseudo) const;
   /// Nearest face of the grid cell of p (an upper bound for the distance).
   int grid_guess(const Vec3& p) const;
   /// Exact global closest point given an upper bound (a face evaluated at p).

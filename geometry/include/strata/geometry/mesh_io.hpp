@@ -2,6 +2,7 @@
 // Reading triangle meshes (CGAL IO) and saying what is wrong with them.
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "strata/geometry/mesh.hpp"
 
@@ -19,6 +20,7 @@ struct MeshReport {
   std::size_t non_manifold_edges = 0;     ///< edges with more than two incident faces
   std::size_t non_manifold_vertices = 0;  ///< vertices whose faces form more than one fan
   std::size_t self_intersecting_pairs = 0;///< pairs of faces that intersect other than at shared features
+  std::vector<int> self_intersecting_faces;///< the faces of those pairs, sorted, each once
   std::size_t misoriented_edges = 0;      ///< manifold edges traversed in the same direction by both faces
   std::size_t components = 0;             ///< connected components (through edges)
   int genus = -1;                         ///< from Euler characteristic (sum over components), -1 unless closed, manifold, oriented
