@@ -164,14 +164,16 @@ void MeshProjector::Impl::build_side_labels() {
   side_label.assign(nf, kNoLabel);
   // Faces that share an edge and are not cut by another face bound the same region on their
   // outer side (manifold, consistently oriented), so one w per edge-connected patch suffices.
-  auto neighbour = [&](int f, int k) {
-    const int a = faces[f][k], b = faces[f][(k + 1) % 3];
-    for (int i = vf_start[a]; i < vf_start[a + 1]; ++i) {
-      const int g = vf_faces[i];
-      if (g != f && (faces[g][0] == b || faces[g][1] == b || faces[g][2] == b)) return g;
+  edge_face.resize(nf);
+  for (std::size_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = faces[f][k], b = faces[f][(k + 1) % 3];
+      edge_face[f][k] = -1;
+      for (int i = vf_start[a]; i < vf_start[a + 1]; ++i) {
+        const int g = vf_faces[i];
+        if (g != static_cast<int>(f) && (faces[g][0] == b || faces[g][1] == b || faces[g][2] == b)) edge_face[f][k] = g;
+      }
     }
-    return -1;
-  };
   std::vector<int> patch;
   for (std::size_t seed = 0; seed < nf; ++seed) {
     if (defect[seed] || side_label[seed] != kNoLabel) continue;
@@ -179,7 +181,7 @@ void MeshProjector::Impl::build_side_labels() {
     side_label[seed] = 0;  // visited; the value is set below
     for (std::size_t i = 0; i < patch.size(); ++i)
       for (int k = 0; k < 3; ++k) {
-        const int g = neighbour(patch[i], k);
+        const int g = edge_face[patch[i]][k];
         if (g >= 0 && !defect[g] && side_label[g] == kNoLabel) side_label[g] = 0, patch.push_back(g);
       }
     // w just outside the seed's centroid, at a height where the seed is still the closest face.
@@ -213,13 +215,14 @@ bool MeshProjector::Impl::inside_by_winding(const Vec3& p, const detail::Candida
     bool usable = false;
     switch (c.tp.feature) {
       case Feature::face: usable = side_label[c.face] != kNoLabel; break;
-      case Feature::edge_ab: usable = vertex_labelled[f[0]] && vertex_labelled[f[1]]; break;
-      case Feature::edge_bc: usable = vertex_labelled[f[1]] && vertex_labelled[f[2]]; break;
-      case Feature::edge_ca: usable = vertex_labelled[f[2]] && vertex_labelled[f[0]]; break;
+      case Feature::edge_ab: usable = edge_labelled(c.face, 0); break;
+      case Feature::edge_bc: usable = edge_labelled(c.face, 1); break;
+      case Feature::edge_ca: usable = edge_labelled(c.face, 2); break;
       case Feature::vertex_a: usable = vertex_labelled[f[0]]; break;
       case Feature::vertex_b: usable = vertex_labelled[f[1]]; break;
       case Feature::vertex_c: usable = vertex_labelled[f[2]]; break;
     }
+    // (An edge foot needs only the edge's two faces: a face through the edge would cut them.)
     // The ball around p up to its foot holds no surface, so p is on the foot's outer side (w =
     // label) or inner side (w = label + 1), which the local pseudo-normal tells apart.
     if (usable) return side_label[c.face] + ((p - c.tp.point).dot(pseudo) < 0 ? 1 : 0) > 0;

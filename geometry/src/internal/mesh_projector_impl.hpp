@@ -72,6 +72,10 @@ struct MeshProjector::Impl {
   static constexpr int kNoLabel = std::numeric_limits<int>::min();
   std::vector<int> side_label;       ///< per internal face; kNoLabel near a defect (or empty: unused)
   std::vector<char> vertex_labelled; ///< every incident face has a label
+  std::vector<std::array<int, 3>> edge_face;  ///< face across edge k of f (closed manifold meshes)
+  bool edge_labelled(int f, int k) const {
+    return side_label[f] != kNoLabel && side_label[edge_face[f][k]] != kNoLabel;
+  }
 
   detail::DistanceTree tree;  ///< over internal face indices (node ranges index faces / tri)
   Vec3 origin = Vec3::Zero();  ///< box centre: scale of the rounding allowance
