@@ -142,6 +142,13 @@ Box fit_node(const BinaryNode& node, const std::vector<std::array<Vec3, 3>>& tri
   return out;
 }
 
+void set_lane(WideNode& node, int k, const Box& box, int child) {
+  node.cx[k] = box.center[0], node.cy[k] = box.center[1], node.cz[k] = box.center[2];
+  node.hx[k] = box.half[0], node.hy[k] = box.half[1], node.hz[k] = box.half[2];
+  for (int r = 0; r < 9; ++r) node.a[r][k] = box.axes[r];
+  node.child[k] = child;
+}
+
 // Collapses the binary subtree at b into wide node `w`: the children are the binary node's
 // descendants obtained by repeatedly opening the inner child with the largest box, up to four.
 void collapse(const BinaryTree& bin, const std::vector<Box>& boxes, int b, int w, DistanceTree& out) {
@@ -160,13 +167,7 @@ void collapse(const BinaryTree& bin, const std::vector<Box>& boxes, int b, int w
   }
   WideNode node;
   node.count = static_cast<int>(kids.size());
-  for (int k = 0; k < 4; ++k) {
-    const Box& box = boxes[kids[std::min<std::size_t>(k, kids.size() - 1)]];  // unused lanes repeat a box
-    node.cx[k] = box.center[0], node.cy[k] = box.center[1], node.cz[k] = box.center[2];
-    node.hx[k] = box.half[0], node.hy[k] = box.half[1], node.hz[k] = box.half[2];
-    for (int r = 0; r < 9; ++r) node.a[r][k] = box.axes[r];
-    node.child[k] = -1;
-  }
+  for (int k = 0; k < 4; ++k) set_lane(node, k, boxes[kids[std::min<std::size_t>(k, kids.size() - 1)]], -1);  // unused lanes repeat a box
   std::vector<std::pair<int, int>> inner;  // (lane, binary node) still to collapse
   for (int k = 0; k < node.count; ++k) {
     const auto& bn = bin.nodes[kids[k]];
@@ -237,15 +238,8 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
   tree.order = std::move(bin.order);
   tree.nodes.emplace_back();
   if (bin.nodes[0].child < 0) {  // a single leaf: one lane
-    WideNode& n = tree.nodes[0];
-    const Box& box = boxes[0];
-    n.count = 1;
-    for (int k = 0; k < 4; ++k) {
-      n.cx[k] = box.center[0], n.cy[k] = box.center[1], n.cz[k] = box.center[2];
-      n.hx[k] = box.half[0], n.hy[k] = box.half[1], n.hz[k] = box.half[2];
-      for (int r = 0; r < 9; ++r) n.a[r][k] = box.axes[r];
-      n.child[k] = ~(0 << 3 | static_cast<int>(nf));
-    }
+    tree.nodes[0].count = 1;
+    for (int k = 0; k < 4; ++k) set_lane(tree.nodes[0], k, boxes[0], ~(0 << 3 | static_cast<int>(nf)));
   } else {
     tree.nodes.reserve(bin.nodes.size() / 2 + 1);
     collapse(bin, boxes, 0, 0, tree);

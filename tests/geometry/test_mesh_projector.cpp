@@ -78,6 +78,17 @@ std::vector<Vec3> near_points(const MeshProjector& proj, int n, double lo, doubl
   return out;
 }
 
+// O(F) sum of signed solid angles (atan2 form, Van Oosterom & Strackee) over 4 pi.
+double exact_winding_number(const TriangleMesh& m, const Vec3& p) {
+  double w = 0;
+  for (const auto& f : m.faces) {
+    const Vec3 a = m.vertices[f[0]] - p, b = m.vertices[f[1]] - p, c = m.vertices[f[2]] - p;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    w += 2 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+  }
+  return w / (4 * std::numbers::pi);
+}
+
 std::vector<Vec3> box_points(const MeshProjector& proj, int n, double scale, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> U(-0.5, 0.5);
@@ -238,15 +249,7 @@ TEST(MeshProjector, WindingNumberMatchesExactSumAndSide) {
     SCOPED_TRACE(name);
     const MeshProjector& proj = projector(name);
     const auto& m = proj.mesh();
-    auto exact = [&](const Vec3& p) {  // O(F) sum of solid angles (atan2 form, Van Oosterom & Strackee)
-      double w = 0;
-      for (const auto& f : m.faces) {
-        const Vec3 a = m.vertices[f[0]] - p, b = m.vertices[f[1]] - p, c = m.vertices[f[2]] - p;
-        const double la = a.norm(), lb = b.norm(), lc = c.norm();
-        w += 2 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
-      }
-      return w / (4 * std::numbers::pi);
-    };
+    auto exact = [&](const Vec3& p) { return exact_winding_number(m, p); };
     auto pts = near_points(proj, 300, -0.03, 0.03, 41);
     const auto far = box_points(proj, 100, 3.0, 42);
     pts.insert(pts.end(), far.begin(), far.end());
@@ -288,15 +291,7 @@ TEST(MeshProjector, SelfIntersectingClosedMeshesAgreeWithTheExactWindingNumber) 
     ASSERT_GT(proj.report().self_intersecting_faces.size(), 0u);
     ASSERT_LE(proj.report().self_intersecting_faces.size(), 2 * proj.report().self_intersecting_pairs);
     const auto& m = proj.mesh();
-    auto exact = [&](const Vec3& p) {
-      double w = 0;
-      for (const auto& f : m.faces) {
-        const Vec3 a = m.vertices[f[0]] - p, b = m.vertices[f[1]] - p, c = m.vertices[f[2]] - p;
-        const double la = a.norm(), lb = b.norm(), lc = c.norm();
-        w += 2 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
-      }
-      return w / (4 * std::numbers::pi);
-    };
+    auto exact = [&](const Vec3& p) { return exact_winding_number(m, p); };
     auto pts = near_points(proj, 1500, -0.02, 0.02, 51);
     const auto in_box = box_points(proj, 300, 1.0, 52);
     pts.insert(pts.end(), in_box.begin(), in_box.end());
