@@ -65,6 +65,16 @@ static void BM_PlanAndRealiseDefault(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanAndRealiseDefault)->Unit(benchmark::kMillisecond);
 
+// Step 7 alone: the default plan (made once) realised and sampled every 1 ms.
+static void BM_RealiseDefault(benchmark::State& state) {
+  static const Plan p = plan_manipulation(egg(), hand4(), PlanRequest{});
+  for (auto _ : state) {
+    const Trajectory t = realise(p, egg(), hand4(), 1e-3);
+    benchmark::DoNotOptimize(t.samples.data());
+  }
+}
+BENCHMARK(BM_RealiseDefault)->Unit(benchmark::kMillisecond);
+
 // Growth with the angle (degrees).
 static void BM_PlanAngle(benchmark::State& state) {
   PlanRequest r;

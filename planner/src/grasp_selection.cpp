@@ -17,52 +17,201 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // (its edges are a subset), so its epsilon is a lower bound, and it is much cheaper.
 constexpr int kScreenEdges = 4;
 
+// Initial grasp refinement: candidates tried per finger and round of coordinate ascent.
+constexpr int kTop = 10;
+
+// Ranking of candidates: more room, then more margin, then the lower candidate index (a
+// total order, so a ranking never depends on which other candidates were scored).
 bool better(const CandidateScore& a, const CandidateScore& b) {
   if (a.room != b.room) return a.room > b.room;
-  return a.margin > b.margin;
+  if (a.margin != b.margin) return a.margin > b.margin;
+  return a.index < b.index;
+}
+
+// True if some IK branch of target is within the limits with at least this margin. ik_step
+// takes the branch closest to the previous joints and then checks its margin, so this is a
+// necessary condition for tracking the target.
+bool some_branch_with_margin(const Finger& f, const Vec3& target, double margin) {
+  const IkBranches b = ik_branches(f, target, 0.0);
+  if (b.abduction_free) return true;  // q1 would be the tracked q1: no bound from q1 = 0
+  for (const IkSolution& s : b)
+    if (s.within_limits && s.margin >= margin) return true;
+  return false;
+}
+
+// Upper bound on score_candidate(...).room from a few sampled poses: -1 if no branch holds the
+// point at poses[0] (the candidate is unreachable), else the first sampled pose k at which no
+// branch holds the point with the margin or none lifts it with half the margin (room <= k),
+// else poses.size(). Cheap (no tracking), and never below the true room.
+int room_bound(const PlannerContext& ctx, int finger, const std::vector<Pose>& poses, const SurfaceSample& c) {
+  const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(finger)];
+  const double margin = ctx.request.joint_margin;
+  const Vec3 x = c.point + f.tip_radius * c.normal;
+  const Vec3 xl = x + ctx.request.lift_height * c.normal;
+  if (!some_branch_with_margin(f, poses[0].apply(x), margin)) return -1;
+  const int n = static_cast<int>(poses.size());
+  constexpr int kSamples = 6;
+  int last = 0;
+  for (int j = 1; j <= kSamples; ++j) {
+    const int k = j == kSamples ? n - 1 : j * (n - 1) / kSamples;
+    if (k <= last) continue;
+    last = k;
+    const Pose& p = poses[static_cast<std::size_t>(k)];
+    if (!some_branch_with_margin(f, p.apply(x), margin) || !some_branch_with_margin(f, p.apply(xl), 0.5 * margin))
+      return k;
+  }
+  return n;
 }
 
 }  // namespace
 
-std::vector<CandidateScore> score_candidates(const PlannerContext& ctx, int finger, const JointVec& q_ref,
-                                             const std::vector<Pose>& poses,
-                                             const std::vector<SurfaceSample>& candidates) {
+CandidateScore score_candidate(const PlannerContext& ctx, int finger, const JointVec& q_ref,
+                               const std::vector<Pose>& poses, const SurfaceSample& candidate, int cap) {
   const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(finger)];
-  const double r = f.tip_radius, margin = ctx.request.joint_margin;
-  std::vector<CandidateScore> scores(candidates.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size(), 16),
-                    [&](const tbb::blocked_range<std::size_t>& range) {
-                      for (std::size_t c = range.begin(); c != range.end(); ++c) {
-                        CandidateScore& s = scores[c];
-                        s.index = static_cast<int>(c);
-                        // Fingertip centre in the object frame (lift by the tip radius along the normal).
-                        const Vec3 x = candidates[c].point + r * candidates[c].normal;
-                        const Vec3 xl = x + ctx.request.lift_height * candidates[c].normal;
-                        double m0 = 0;
-                        if (!ik_step(f, poses[0].apply(x), q_ref, margin, s.q0, m0, kInf)) {
-                          s.room = -1;
-                          continue;
-                        }
-                        // Room: poses where the finger holds the point AND could still lift off it.
-                        s.room = 1;
-                        s.margin = m0;
-                        JointVec qk = s.q0;
-                        for (std::size_t k = 1; k < poses.size(); ++k) {
-                          JointVec qn;
-                          double m = 0;
-                          if (!ik_step(f, poses[k].apply(x), qk, margin, qn, m)) break;
-                          if (!liftable(f, poses[k].apply(xl), qn, margin)) break;
-                          qk = qn;
-                          s.margin = std::min(s.margin, m);
-                          ++s.room;
-                        }
-                      }
-                    });
-  scores.erase(std::remove_if(scores.begin(), scores.end(), [](const CandidateScore& s) { return s.room < 0; }),
-               scores.end());
-  std::sort(scores.begin(), scores.end(), better);
-  return scores;
+  const double margin = ctx.request.joint_margin;
+  CandidateScore s;
+  // Fingertip centre in the object frame (lift by the tip radius along the normal).
+  const Vec3 x = candidate.point + f.tip_radius * candidate.normal;
+  const Vec3 xl = x + ctx.request.lift_height * candidate.normal;
+  double m0 = 0;
+  if (!ik_step(f, poses[0].apply(x), q_ref, margin, s.q0, m0, kInf)) {
+    s.room = -1;
+    return s;
+  }
+  // Room: poses where the finger holds the point AND could still lift off it.
+  s.room = 1;
+  s.margin = m0;
+  JointVec qk = s.q0;
+  const std::size_t end = std::min(poses.size(), static_cast<std::size_t>(std::max(cap, 1)));
+  for (std::size_t k = 1; k < end; ++k) {
+    JointVec qn;
+    double m = 0;
+    if (!ik_step(f, poses[k].apply(x), qk, margin, qn, m)) break;
+    if (!liftable(f, poses[k].apply(xl), qn, margin)) break;
+    qk = qn;
+    s.margin = std::min(s.margin, m);
+    ++s.room;
+  }
+  return s;
 }
+
+namespace {
+
+// One finger's candidate contacts, scored lazily: a cheap bound on every candidate's room
+// (room_bound) first, exact scores (score_candidate, uncapped) only where needed. Every
+// answer is the one the complete ranking (all candidates scored, ordered by `better`) gives.
+class LazyCandidates {
+ public:
+  LazyCandidates(const PlannerContext& ctx, int finger, const JointVec& q_ref, const std::vector<Pose>& poses,
+                 std::vector<SurfaceSample> candidates)
+      : ctx_(ctx), finger_(finger), q_ref_(q_ref), poses_(poses), cands_(std::move(candidates)),
+        full_(static_cast<int>(poses.size())), bound_(cands_.size()), score_(cands_.size()), scored_(cands_.size(), 0) {
+    tbb::parallel_for(std::size_t{0}, cands_.size(),
+                      [&](std::size_t c) { bound_[c] = room_bound(ctx_, finger_, poses_, cands_[c]); });
+  }
+
+  const std::vector<SurfaceSample>& candidates() const { return cands_; }
+
+  /// Exact score of candidate c.
+  const CandidateScore& exact(std::size_t c) {
+    if (!scored_[c]) score(c);
+    return score_[c];
+  }
+
+  /// Best room over all candidates (-1: none reachable).
+  int best_room() {
+    if (best_ == kUnknown) {
+      score_all(full_);  // every candidate that can reach `full` is scored
+      best_ = max_scored();
+      if (best_ < full_) score_all(1), best_ = max_scored();  // the maximum needs them all
+    }
+    return best_;
+  }
+
+  /// Candidate index of the complete ranking's first place (best_room() >= 0 required).
+  std::size_t top() {
+    const int best = best_room();
+    std::size_t t = cands_.size();
+    for (std::size_t c = 0; c < cands_.size(); ++c)  // all candidates with room == best are scored
+      if (scored_[c] && score_[c].room == best && (t == cands_.size() || better(score_[c], score_[t]))) t = c;
+    return t;
+  }
+
+  /// The complete ranking (every reachable candidate, best first).
+  const std::vector<CandidateScore>& ranking() {
+    if (ranking_.empty()) {
+      score_all(1);
+      for (std::size_t c = 0; c < cands_.size(); ++c)
+        if (scored_[c] && score_[c].room >= 0) ranking_.push_back(score_[c]);
+      std::sort(ranking_.begin(), ranking_.end(), better);
+    }
+    return ranking_;
+  }
+
+  /// Among the candidates with room >= min_room, the one whose point (at pose) is closest to
+  /// target (equal distances: the better ranked); cands_.size() if none.
+  std::size_t nearest_with_room(int min_room, const Pose& pose, const Vec3& target) {
+    const std::size_t nc = cands_.size();
+    std::vector<double> dist(nc);
+    std::vector<std::size_t> order(nc);
+    for (std::size_t c = 0; c < nc; ++c) dist[c] = (pose.apply(cands_[c].point) - target).norm(), order[c] = c;
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t a, std::size_t b) { return dist[a] != dist[b] ? dist[a] < dist[b] : a < b; });
+    std::size_t found = nc;
+    constexpr std::size_t kBlock = 8;
+    for (std::size_t k = 0; k < nc; k += kBlock) {
+      const std::size_t end = std::min(nc, k + kBlock);
+      tbb::parallel_for(k, end, [&](std::size_t j) {
+        const std::size_t c = order[j];
+        if (bound_[c] >= std::max(min_room, 1) && !scored_[c]) score(c);
+      });
+      for (std::size_t j = k; j < end; ++j) {
+        const std::size_t c = order[j];
+        if (found != nc && dist[c] != dist[found]) return found;
+        if (bound_[c] < std::max(min_room, 1) || score_[c].room < min_room) continue;
+        if (found == nc || better(score_[c], score_[found])) found = c;
+      }
+    }
+    return found;
+  }
+
+ private:
+  static constexpr int kUnknown = -3;
+
+  void score(std::size_t c) {
+    score_[c] = score_candidate(ctx_, finger_, q_ref_, poses_, cands_[c], full_);
+    score_[c].index = static_cast<int>(c);
+    scored_[c] = 1;
+  }
+  // Scores every candidate whose bound is >= min_bound (and that is reachable).
+  void score_all(int min_bound) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cands_.size(), 16),
+                      [&](const tbb::blocked_range<std::size_t>& range) {
+                        for (std::size_t c = range.begin(); c != range.end(); ++c)
+                          if (!scored_[c] && bound_[c] >= std::max(min_bound, 1)) score(c);
+                      });
+  }
+  int max_scored() const {
+    int best = -1;
+    for (std::size_t c = 0; c < cands_.size(); ++c)
+      if (scored_[c]) best = std::max(best, score_[c].room);
+    return best;
+  }
+
+  const PlannerContext& ctx_;
+  int finger_;
+  JointVec q_ref_;
+  const std::vector<Pose>& poses_;
+  std::vector<SurfaceSample> cands_;
+  int full_;
+  std::vector<int> bound_;
+  std::vector<CandidateScore> score_;
+  std::vector<char> scored_;
+  int best_ = kUnknown;
+  std::vector<CandidateScore> ranking_;
+};
+
+}  // namespace
 
 RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
                                      const Vec2& from, const Vec2& to_in) {
@@ -129,6 +278,7 @@ GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& po
                     std::to_string(i + 1) + " (" + f.name + ") is not reachable within its joint limits with margin " +
                     std::to_string(req.joint_margin) + " rad");
     }
+    g.found = true;
     g.hold_epsilon = n > 3 ? ctx.min_hold_epsilon(g.contacts, -1, kScreenEdges) : ctx.epsilon(g.contacts, kScreenEdges);
     if (n > 3 && g.hold_epsilon < req.min_epsilon)
       throw Error("initial contacts: some grasp with one finger away is not force closure (epsilon " +
@@ -139,31 +289,32 @@ GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& po
   }
 
   // Candidates per finger: the grid plus the projection of the fingertip's home position.
-  std::vector<std::vector<SurfaceSample>> cands(static_cast<std::size_t>(n));
-  std::vector<std::vector<CandidateScore>> scores(static_cast<std::size_t>(n));
+  std::vector<LazyCandidates> lazy;
+  lazy.reserve(static_cast<std::size_t>(n));
   const std::vector<Vec3> homes = home_fingertips(ctx.hand);
   for (int i = 0; i < n; ++i) {
     const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(i)];
-    auto& c = cands[static_cast<std::size_t>(i)];
+    std::vector<SurfaceSample> c;
+    c.reserve(ctx.grid.size() + 1);
     // Closest mode: a home fingertip may lie far outside a mesh's thin smooth shell, and
     // only its foot point's (u, v) is wanted here (both modes share the chart).
     const Projection pr = ctx.object.project(poses[0].R.transpose() * (homes[static_cast<std::size_t>(i)] - poses[0].p),
                                              ProjectionMode::closest);
     if (pr.has_uv) c.push_back(ctx.surface(Vec2(pr.coords.u, pr.coords.v)));
     c.insert(c.end(), ctx.grid.begin(), ctx.grid.end());
-    scores[static_cast<std::size_t>(i)] = score_candidates(ctx, i, f.q_home, poses, c);
-    if (scores[static_cast<std::size_t>(i)].empty())
+    lazy.emplace_back(ctx, i, f.q_home, poses, std::move(c));
+    if (lazy.back().best_room() < 0)
       throw Error("finger " + std::to_string(i + 1) + " (" + f.name + ") of hand '" + ctx.hand.name +
                   "' cannot touch object '" + ctx.object.name() +
                   "' inside its joint limits (margin " + std::to_string(req.joint_margin) +
                   " rad); scale the object to the hand or move the hand");
   }
 
+  // pick[i]: candidate index of finger i.
   auto contacts_of = [&](const std::vector<std::size_t>& p) {
     std::vector<SurfaceSample> out;
     for (int i = 0; i < n; ++i)
-      out.push_back(cands[static_cast<std::size_t>(i)][static_cast<std::size_t>(
-          scores[static_cast<std::size_t>(i)][p[static_cast<std::size_t>(i)]].index)]);
+      out.push_back(lazy[static_cast<std::size_t>(i)].candidates()[p[static_cast<std::size_t>(i)]]);
     return out;
   };
   auto quality = [&](const std::vector<SurfaceSample>& c) {
@@ -172,30 +323,24 @@ GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& po
   // Start: each finger's candidate with the most room. If some grasp with one finger away is
   // not force closure, start instead near home: among the candidates with at least 3/4 of the
   // best room, the one closest to the home fingertip (the hand's natural, well spread grasp).
-  std::vector<std::size_t> pick(static_cast<std::size_t>(n), 0);
+  std::vector<std::size_t> pick(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) pick[static_cast<std::size_t>(i)] = lazy[static_cast<std::size_t>(i)].top();
   double best = quality(contacts_of(pick));
   if (best < req.min_epsilon) {
-    std::vector<std::size_t> near(static_cast<std::size_t>(n), 0);
+    std::vector<std::size_t> near(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) {
-      const auto& s = scores[static_cast<std::size_t>(i)];
-      const Vec3 home = homes[static_cast<std::size_t>(i)];
-      double best_d = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < s.size(); ++k) {
-        if (4 * s[k].room < 3 * s[0].room) continue;
-        const double d =
-            (poses[0].apply(cands[static_cast<std::size_t>(i)][static_cast<std::size_t>(s[k].index)].point) - home).norm();
-        if (d < best_d) best_d = d, near[static_cast<std::size_t>(i)] = k;
-      }
+      LazyCandidates& l = lazy[static_cast<std::size_t>(i)];
+      near[static_cast<std::size_t>(i)] =
+          l.nearest_with_room((3 * l.best_room() + 3) / 4, poses[0], homes[static_cast<std::size_t>(i)]);
     }
     const double e = quality(contacts_of(near));
     if (e > best) best = e, pick = near;
   }
   // Refine for grasp quality: coordinate ascent over each finger's best few candidates by room
   // (those with at least half the best room), until every one-finger-away grasp is force closure.
-  const int kTop = 10;
   for (int round = 0; round < 3 && best < req.min_epsilon; ++round) {
     for (int i = 0; i < n; ++i) {
-      const auto& s = scores[static_cast<std::size_t>(i)];
+      const auto& s = lazy[static_cast<std::size_t>(i)].ranking();
       const int limit = std::min<int>(kTop, static_cast<int>(s.size()));
       // Spread the tried candidates over the feasible ones with enough room.
       int usable = 0;
@@ -204,20 +349,18 @@ GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& po
         const std::size_t idx = static_cast<std::size_t>(usable <= limit ? k : k * usable / limit);
         if (idx >= s.size()) break;
         auto trial = pick;
-        trial[static_cast<std::size_t>(i)] = idx;
+        trial[static_cast<std::size_t>(i)] = static_cast<std::size_t>(s[idx].index);
         const double e = quality(contacts_of(trial));
         if (e > best) best = e, pick = trial;
       }
     }
   }
-  if (best < req.min_epsilon)
-    throw Error("no initial grasp found on object '" + ctx.object.name() +
-                "' whose grasps with one finger away are force closure (best epsilon " + std::to_string(best) +
-                ", need " + std::to_string(req.min_epsilon) + " with mu = " + std::to_string(req.friction) +
-                "); try a larger friction coefficient or explicit initial contacts");
+  g.hold_epsilon = best;
+  if (best < req.min_epsilon) return g;  // found = false: the caller decides
+  g.found = true;
   g.contacts = contacts_of(pick);
   for (int i = 0; i < n; ++i)
-    g.q[static_cast<std::size_t>(i)] = scores[static_cast<std::size_t>(i)][pick[static_cast<std::size_t>(i)]].q0;
+    g.q[static_cast<std::size_t>(i)] = lazy[static_cast<std::size_t>(i)].exact(pick[static_cast<std::size_t>(i)]).q0;
   g.hold_epsilon = best;
   return g;
 }
@@ -228,47 +371,134 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
                                                   int help) {
   const std::size_t fi = static_cast<std::size_t>(finger);
   const JointVec q_now = q[fi];
+  const int full = static_cast<int>(poses.size());  // no candidate has more room than this
   // Room of the current contact: a relocation must do better than staying.
-  const std::vector<SurfaceSample> current{contacts[fi]};
-  const auto here = score_candidates(ctx, finger, q_now, poses, current);
-  const int room_here = here.empty() ? 0 : here[0].room;
-  auto scores = score_candidates(ctx, finger, q_now, poses, ctx.grid);
-  if (scores.empty() || (help < 0 && scores[0].room <= room_here)) return std::nullopt;
+  const int room_here = std::max(0, score_candidate(ctx, finger, q_now, poses, contacts[fi], full).room);
+  if (help < 0 && room_here >= full) return std::nullopt;
   // Contacts far out in the finger's workspace give the most room but tend to break force
   // closure (normals all tilted one way). So: among the candidates with at least 3/4 of the
   // best room, try those closest to the finger's home fingertip first (the home grasp is the
   // hand's natural, well spread grasp); then relax to any candidate better than staying.
+  //
+  // Only the best room, pool membership (room >= threshold) and the chosen candidate's room
+  // matter, so candidates are examined lazily, nearest to home first (ties: lower grid index):
+  // a cheap upper bound on the room (room_bound) rules most of them out, and the others are
+  // tracked only as far as needed (uncapped until one reaches `full`, which fixes the best
+  // room; then up to the threshold). Blocks are examined in parallel; the choice depends only
+  // on the candidates' values, never on the evaluation order, so it is the one a full scoring
+  // of every candidate would make.
   const Vec3 home = fingertip(ctx.hand.fingers[fi], ctx.hand.fingers[fi].q_home);
-  auto dist = [&](const CandidateScore& s) {
-    const SurfaceSample& c = ctx.grid[static_cast<std::size_t>(s.index)];
-    return (pose.apply(c.point) - home).norm();
+  const std::size_t nc = ctx.grid.size();
+  std::vector<double> dist(nc);
+  std::vector<int> order(nc);
+  for (std::size_t c = 0; c < nc; ++c) dist[c] = (pose.apply(ctx.grid[c].point) - home).norm(), order[c] = static_cast<int>(c);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    return dist[static_cast<std::size_t>(a)] != dist[static_cast<std::size_t>(b)]
+               ? dist[static_cast<std::size_t>(a)] < dist[static_cast<std::size_t>(b)]
+               : a < b;
+  });
+  constexpr int kUnknown = -3;
+  struct Lazy {
+    int bound = kUnknown;  // room_bound
+    int cap = 0;           // cap of the last scoring (0: not scored); room is exact if < cap
+    CandidateScore score;
   };
-  const int best_room = scores[0].room;
+  std::vector<Lazy> lazy(nc);
+  // Room known to be >= threshold, or known to be below it.
+  auto decided = [&](const Lazy& l, int threshold) {
+    return l.bound != kUnknown && (l.bound < threshold || (l.cap > 0 && (l.score.room < l.cap || l.cap >= threshold)));
+  };
+  auto member = [&](const Lazy& l, int threshold) { return l.bound >= threshold && l.score.room >= threshold; };
+  // Bounds for order[from, to), then scores (with cap) those whose bound reaches min_bound.
+  auto prepare = [&](std::size_t from, std::size_t to, int min_bound, int cap) {
+    tbb::parallel_for(from, std::min(to, nc), [&](std::size_t k) {
+      Lazy& l = lazy[static_cast<std::size_t>(order[k])];
+      const SurfaceSample& cand = ctx.grid[static_cast<std::size_t>(order[k])];
+      if (l.bound == kUnknown) l.bound = room_bound(ctx, finger, poses, cand);
+      if (l.bound < std::max(min_bound, 1) || l.cap >= cap || (l.cap > 0 && l.score.room < l.cap)) return;
+      l.score = score_candidate(ctx, finger, q_now, poses, cand, cap);
+      l.score.index = order[k];
+      l.cap = cap;
+    });
+  };
+  constexpr std::size_t kBlock = 8;
+  // The best room: `full` as soon as some candidate reaches it, else the maximum over all.
+  int best_room = -1;
+  for (std::size_t k = 0; k < nc && best_room < full; k += kBlock) {
+    prepare(k, k + kBlock, full, full);
+    for (std::size_t j = k; j < std::min(nc, k + kBlock); ++j)
+      if (lazy[static_cast<std::size_t>(order[j])].cap > 0)
+        best_room = std::max(best_room, lazy[static_cast<std::size_t>(order[j])].score.room);
+  }
+  if (best_room < full) {
+    prepare(0, nc, 1, full);
+    for (const Lazy& l : lazy)
+      if (l.cap > 0) best_room = std::max(best_room, l.score.room);
+  }
+  if (best_room < 1 || (help < 0 && best_room <= room_here)) return std::nullopt;
   const int floor_room = help < 0 ? room_here + 1 : std::min(room_here, 2);
-  for (const int threshold : {std::max(floor_room, (3 * best_room + 3) / 4), floor_room}) {
-    std::vector<CandidateScore> pool;
-    for (const CandidateScore& s : scores)
-      if (s.room >= threshold) pool.push_back(s);
-    std::stable_sort(pool.begin(), pool.end(),
-                     [&](const CandidateScore& a, const CandidateScore& b) { return dist(a) < dist(b); });
+  const int high = std::max(floor_room, (3 * best_room + 3) / 4);
+  // Path checks (and the help screen) depend only on the candidate: done at most once each.
+  std::vector<signed char> path_ok(nc, -1), relocatable(nc, -1);
+  std::vector<RelocationPath> paths(nc);
+  struct Pass {
+    int threshold;
+    bool keep_relocatable;
+  };
+  std::vector<Pass> passes;
+  if (ctx.keep_relocatable && help < 0 && ctx.fingers > 3) passes = {{high, true}, {floor_room, true}};
+  passes.push_back({high, false});
+  passes.push_back({floor_room, false});
+  // The first policy tries the 16 (helping: 48) nearest candidates and screens helpers with
+  // the conservative 4-edge cone; the keep-relocatable policy (a retry after the first got
+  // stuck) searches every candidate and screens helpers with the request's cone.
+  const bool thorough = ctx.keep_relocatable;
+  const int max_tries = thorough ? static_cast<int>(nc) : help < 0 ? 16 : 48;
+  const int help_edges = thorough ? ctx.request.cone_edges : kScreenEdges;
+  for (const Pass& pass : passes) {
+    const int threshold = pass.threshold;
     int tried = 0;
-    for (const CandidateScore& s : pool) {
-      if (++tried > (help < 0 ? 16 : 48)) break;
-      const SurfaceSample& cand = ctx.grid[static_cast<std::size_t>(s.index)];
-      if (help >= 0) {
-        std::vector<SurfaceSample> rest;
-        for (int j = 0; j < ctx.fingers; ++j)
-          if (j != help) rest.push_back(j == finger ? cand : contacts[static_cast<std::size_t>(j)]);
-        if (ctx.epsilon(rest, kScreenEdges) < ctx.request.min_epsilon) continue;
+    for (std::size_t k = 0; k < nc; ++k) {
+      const std::size_t c = static_cast<std::size_t>(order[k]);
+      if (!decided(lazy[c], threshold)) prepare(k, k + kBlock, threshold, high);  // high >= threshold
+      if (!member(lazy[c], threshold)) continue;
+      if (++tried > max_tries) break;
+      if (pass.keep_relocatable) {
+        if (relocatable[c] < 0) {
+          // Every grasp with one other finger away, after the move (the one without this
+          // finger is the caller's hold grasp).
+          std::vector<SurfaceSample> after = contacts;
+          after[fi] = ctx.grid[c];
+          relocatable[c] = ctx.min_hold_epsilon(after, finger, kScreenEdges) >= ctx.request.min_epsilon ? 1 : 0;
+        }
+        if (relocatable[c] != 1) continue;
       }
-      const RelocationPath path = check_relocation_path(ctx, finger, pose, q_now, contacts[fi].uv, cand.uv);
-      if (!path.ok) continue;
-      RelocationChoice c;
-      c.target = cand;
-      c.target.uv = path.to;  // unwrapped
-      c.path = path;
-      c.room = s.room;
-      return c;
+      if (path_ok[c] < 0) {
+        path_ok[c] = 0;
+        const SurfaceSample& cand = ctx.grid[c];
+        bool screen = true;
+        if (help >= 0) {
+          std::vector<SurfaceSample> rest;
+          for (int j = 0; j < ctx.fingers; ++j)
+            if (j != help) rest.push_back(j == finger ? cand : contacts[static_cast<std::size_t>(j)]);
+          screen = ctx.epsilon(rest, help_edges) >= ctx.request.min_epsilon;
+        }
+        if (screen) {
+          paths[c] = check_relocation_path(ctx, finger, pose, q_now, contacts[fi].uv, cand.uv);
+          path_ok[c] = paths[c].ok ? 1 : 0;
+        }
+      }
+      if (path_ok[c] != 1) continue;
+      RelocationChoice choice;
+      choice.target = ctx.grid[c];
+      choice.target.uv = paths[c].to;  // unwrapped
+      choice.path = paths[c];
+      // The caller compares the room with staying: report it exactly (rescore if it was capped).
+      const Lazy& l = lazy[c];
+      choice.room = (l.score.room < l.cap || l.cap >= full)
+                        ? l.score.room
+                        : score_candidate(ctx, finger, q_now, poses, ctx.grid[c], full).room;
+      return choice;
     }
   }
   return std::nullopt;

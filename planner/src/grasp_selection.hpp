@@ -16,12 +16,10 @@ struct CandidateScore {
   JointVec q0 = JointVec::Zero();  ///< joints at poses[0]
 };
 
-/// Scores candidate contacts of finger i along poses (poses[0]: where the finger is put down),
-/// IK branch closest to q_ref at poses[0]. Only candidates reachable at poses[0] are returned,
-/// best first (room, then margin).
-std::vector<CandidateScore> score_candidates(const PlannerContext& ctx, int finger, const JointVec& q_ref,
-                                             const std::vector<Pose>& poses,
-                                             const std::vector<SurfaceSample>& candidates);
+/// Scores one candidate contact of finger i along poses, following at most `cap` poses (so
+/// room <= cap; room = -1 if not reachable at poses[0]). index is left at -1.
+CandidateScore score_candidate(const PlannerContext& ctx, int finger, const JointVec& q_ref,
+                               const std::vector<Pose>& poses, const SurfaceSample& candidate, int cap);
 
 /// The lift - move u - move v - put down path of a relocation (or v before u), checked by IK.
 struct RelocationPath {
@@ -37,7 +35,10 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
                                      const Vec2& from, const Vec2& to);
 
 /// Step 1: initial contacts and joints. poses[0] is the initial pose, then the first motion.
+/// Explicit contacts that are unusable throw strata::Error; a search that finds no grasp whose
+/// one-finger-away grasps are all force closure returns found = false (with the best epsilon).
 struct GraspChoice {
+  bool found = false;
   std::vector<SurfaceSample> contacts;
   std::vector<JointVec> q;
   double hold_epsilon = 0;  ///< min over one-finger-away grasps (4-edge cone, conservative)
@@ -45,8 +46,10 @@ struct GraspChoice {
 GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& poses);
 
 /// Step 6 choice for finger i: a candidate with more room than its current contact (at least
-/// 3/4 of the best room if possible), closest to the finger's home fingertip, whose relocation
-/// path is feasible; nullopt if none. (The hold grasp is checked by the caller.)
+/// 3/4 of the best room if possible), closest to the finger's home fingertip (ties: lower grid
+/// index), whose relocation path is feasible; nullopt if none. (The hold grasp is checked by the
+/// caller.) With ctx.keep_relocatable, candidates after which every grasp with one finger away
+/// stays force closure come first, and the search is exhaustive (docs/planner.md).
 struct RelocationChoice {
   SurfaceSample target;
   RelocationPath path;
@@ -57,7 +60,7 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
                                                   const std::vector<JointVec>& q, const std::vector<Pose>& poses,
                                                   int help = -1);
 /// With help >= 0 the candidate must also make the grasp without finger `help` force closure
-/// (conservative 4-edge screen), so that finger `help` can be relocated next; the room
+/// (4-edge screen; the request's cone under keep_relocatable), so that finger `help` can be relocated next; the room
 /// condition is then relaxed to "can follow at least the next pose".
 
 }  // namespace strata::detail

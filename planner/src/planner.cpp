@@ -193,22 +193,53 @@ double step_fraction(const PlanRequest& r) {
   return f;
 }
 
+// Local steps the planner looks ahead when it scores contacts (room).
+constexpr int kLookahead = 4;
+
+// Step 1. The room of a candidate contact is measured over the first kLookahead local steps;
+// if no grasp among the roomy candidates is force closure with any one finger away (a long
+// lookahead leaves few candidates on some objects, e.g. a slender ellipsoid turned by 360
+// degrees), the room is measured over fewer steps (3, 2, 1): the grasp then needs an earlier
+// relocation, which the planner makes anyway.
+detail::GraspChoice initial_grasp(const PlannerContext& ctx, double f_max) {
+  const PlanRequest& r = ctx.request;
+  double best = 0;
+  // More steps than the whole motion has would give the same poses.
+  const int most = std::clamp(static_cast<int>(std::ceil(1 / f_max)), 1, kLookahead);
+  for (int steps = most; steps >= 1; --steps) {
+    const detail::GraspChoice g = detail::initial_grasp(ctx, lookahead(r, Pose{}, f_max, 1.0, steps));
+    if (g.found) return g;
+    best = std::max(best, g.hold_epsilon);
+    if (!r.initial_contacts.empty()) break;  // explicit contacts do not depend on the lookahead
+  }
+  throw Error("no initial grasp found on object '" + ctx.object.name() +
+              "' whose grasps with one finger away are force closure (best epsilon " + std::to_string(best) +
+              ", need " + std::to_string(r.min_epsilon) + " with mu = " + std::to_string(r.friction) +
+              "); try a larger friction coefficient or explicit initial contacts");
+}
+
 }  // namespace
 
 std::vector<Vec2> choose_initial_grasp(const Object& object, const Hand& hand, const PlanRequest& request) {
   check_inputs(object, hand, request);
   PlannerContext ctx(object, hand, request);
-  const double f = step_fraction(request);
-  const auto g = detail::initial_grasp(ctx, lookahead(request, Pose{}, f, 1.0, 4));
+  const auto g = initial_grasp(ctx, step_fraction(request));
   std::vector<Vec2> out;
   for (const auto& s : g.contacts) out.push_back(s.uv);
   return out;
 }
 
-Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest& request) {
-  const auto clock_start = std::chrono::steady_clock::now();
-  check_inputs(object, hand, request);
+namespace {
+
+// Thrown by plan_with when the relocation phases cannot let the motion through.
+struct GoalNotReachable : Error {
+  using Error::Error;
+};
+
+// Steps 1-6 with one relocation policy (PlannerContext::keep_relocatable).
+Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& request, bool keep_relocatable) {
   PlannerContext ctx(object, hand, request);
+  ctx.keep_relocatable = keep_relocatable;
   const int n = ctx.fingers;
   const PlanRequest& r = request;
 
@@ -225,10 +256,9 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
   // the same axis, so their product is exactly Rot(axis, angle) whatever their sizes.
   const double f_max = step_fraction(r);
   const double f_min = f_max / 64;
-  const int kLookahead = 4;
 
   // Step 1: initial grasp.
-  detail::GraspChoice grasp = detail::initial_grasp(ctx, lookahead(r, Pose{}, f_max, 1.0, kLookahead));
+  detail::GraspChoice grasp = initial_grasp(ctx, f_max);
   std::vector<SurfaceSample> contacts = grasp.contacts;
 
   PlanBuilder b(plan, ctx);
@@ -286,9 +316,10 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
         if (help < 0 && !failing[static_cast<std::size_t>(i)]) {
           // A finger that can still follow is worth moving only if it would otherwise soon stop
           // (less than half the lookahead) and the move at least doubles its room.
-          const std::vector<SurfaceSample> cur{contacts[static_cast<std::size_t>(i)]};
-          const auto here = detail::score_candidates(ctx, i, b.q[static_cast<std::size_t>(i)], ahead, cur);
-          room_here = here.empty() ? 0 : here[0].room;
+          room_here = std::max(0, detail::score_candidate(ctx, i, b.q[static_cast<std::size_t>(i)], ahead,
+                                                          contacts[static_cast<std::size_t>(i)],
+                                                          static_cast<int>(ahead.size()))
+                                      .room);
           if (2 * room_here >= static_cast<int>(ahead.size())) return false;
         }
         const double eps = ctx.epsilon(hold, r.cone_edges);
@@ -356,7 +387,7 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
     f /= 2;
     if (f < f_min) {
       const double done = (1 - remaining) * 100;
-      throw Error("goal not reachable: after " + std::to_string(done) + "% of the motion no relocation lets every "
+      throw GoalNotReachable("goal not reachable: after " + std::to_string(done) + "% of the motion no relocation lets every "
                   "finger follow the next local step inside its joint limits (margin " +
                   std::to_string(r.joint_margin) + " rad) while the grasps stay force closure; try a smaller "
                   "translation, a smaller joint margin or a larger friction coefficient");
@@ -373,7 +404,28 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
   s.final_orientation_error = rotation_distance(b.R, plan.goal_rotation);
   s.min_epsilon = plan.relocations.empty() ? ctx.epsilon(contacts, r.cone_edges) : min_eps;
   s.min_joint_margin = min_margin;
-  s.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  return plan;
+}
+
+}  // namespace
+
+Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest& request) {
+  const auto clock_start = std::chrono::steady_clock::now();
+  check_inputs(object, hand, request);
+  Plan plan;
+  try {
+    plan = plan_with(object, hand, request, false);
+  } catch (const GoalNotReachable& first) {
+    // The relocations chose contacts that left too few fingers removable (some grasp with one
+    // finger away not force closure) and the motion got stuck: plan again choosing contacts
+    // that keep every one-finger-away grasp force closure whenever a candidate allows it.
+    try {
+      plan = plan_with(object, hand, request, true);
+    } catch (const GoalNotReachable&) {
+      throw Error(first.what());
+    }
+  }
+  plan.summary.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   return plan;
 }
 

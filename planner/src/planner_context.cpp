@@ -44,6 +44,17 @@ Vec3 PlannerContext::tip(int finger, const Vec2& uv, double z) const {
 }
 
 double PlannerContext::epsilon(const std::vector<SurfaceSample>& contacts, int edges) const {
+  // A contact is fully determined by its (u, v) (the same (u, v) always lifts to the same
+  // point and normal), so the key is exact; the order of the contacts is part of it.
+  std::vector<double> key;
+  key.reserve(1 + 2 * contacts.size());
+  key.push_back(edges);
+  for (const auto& s : contacts) key.push_back(s.uv.x()), key.push_back(s.uv.y());
+  {
+    const std::lock_guard<std::mutex> lock(epsilon_mutex_);
+    const auto it = epsilon_cache_.find(key);
+    if (it != epsilon_cache_.end()) return it->second;
+  }
   std::vector<GraspContact> g;
   g.reserve(contacts.size());
   for (const auto& s : contacts) g.push_back({s.point, s.normal});
@@ -51,7 +62,10 @@ double PlannerContext::epsilon(const std::vector<SurfaceSample>& contacts, int e
   opt.friction = request.friction;
   opt.cone_edges = edges;
   opt.torque_scale = torque_scale;
-  return ferrari_canny_epsilon(g, Vec3::Zero(), opt);
+  const double e = ferrari_canny_epsilon(g, Vec3::Zero(), opt);
+  const std::lock_guard<std::mutex> lock(epsilon_mutex_);
+  epsilon_cache_.emplace(std::move(key), e);
+  return e;
 }
 
 double PlannerContext::min_hold_epsilon(const std::vector<SurfaceSample>& contacts, int keep, int edges) const {

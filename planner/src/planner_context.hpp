@@ -2,6 +2,8 @@
 // Internal to the planner: the object/hand/request bundle every planning stage uses,
 // poses along flows, and IK tracking along a sequence of fingertip targets.
 #include <limits>
+#include <map>
+#include <mutex>
 #include <vector>
 
 #include "strata/geometry/object.hpp"
@@ -47,18 +49,26 @@ class PlannerContext {
   double torque_scale = 1;  ///< half the largest bounding-box edge
   double chart_span = 1;    ///< max(u span, v span): the chart's unit for sampling
   std::vector<SurfaceSample> grid;  ///< candidate contacts over the chart
+  /// Relocation policy: prefer new contacts after which every grasp with one finger away is
+  /// still force closure (4-edge screen), so that every finger stays relocatable.
+  bool keep_relocatable = false;
 
   /// Surface point and normal at (u, v) (smooth mode; v wrapped into the domain).
   SurfaceSample surface(const Vec2& uv) const;
   /// Fingertip centre of `finger` at (u, v, z) in the object frame: lift(u, v, z + tip radius).
   Vec3 tip(int finger, const Vec2& uv, double z) const;
-  /// Ferrari-Canny epsilon of these contacts (object frame) with `edges` cone edges.
+  /// Ferrari-Canny epsilon of these contacts (object frame) with `edges` cone edges. Memoised
+  /// by (edges, contact (u, v)s): the same hold grasps recur across relocation attempts.
   double epsilon(const std::vector<SurfaceSample>& contacts, int edges) const;
   /// min over fingers j != keep of epsilon(contacts without j): the grasps that hold the
   /// object while j is away (keep < 0: over all j). Conservative 4-edge cone when edges = 4.
   double min_hold_epsilon(const std::vector<SurfaceSample>& contacts, int keep, int edges) const;
   /// Number of IK samples for a chart move of |delta|.
   int chart_samples(double delta) const;
+
+ private:
+  mutable std::mutex epsilon_mutex_;
+  mutable std::map<std::vector<double>, double> epsilon_cache_;
 };
 
 /// Result of following one finger along a sequence of targets.

@@ -8,6 +8,8 @@
 
 #include "strata/geometry/error.hpp"
 #include "strata/kinematics/ik.hpp"
+#include "strata/planner/palm_flows.hpp"
+#include "strata/planner/time_scaling.hpp"
 
 namespace strata {
 
@@ -46,37 +48,64 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
 
   tbb::parallel_for(std::size_t{0}, nseg, [&](std::size_t s) {
     Stats& st = stats[s];
-    std::vector<JointVec> q = plan.segments.empty() ? plan.initial_joints : plan.segments[s].q0;
+    const Segment* seg = plan.segments.empty() ? nullptr : &plan.segments[s];
+    std::vector<JointVec> q = seg ? seg->q0 : plan.initial_joints;
+    const Eigen::VectorXd& x0 = seg ? seg->x0 : plan.initial_state;
+    const Mat3& R0 = seg ? seg->R0 : plan.initial_rotation;
+    const int coordinate = seg ? seg->coordinate : -1;
+    // The finger whose u, v or z this segment moves (-1: an object flow or an empty plan).
+    const int moving = coordinate >= 6 ? (coordinate - 6) / 3 : -1;
+    const bool object_moves = coordinate >= 0 && coordinate < 6;
     // A contact finger's tip is a fixed material point of the object for the whole segment.
     std::vector<Vec3> material(static_cast<std::size_t>(n));
-    bool material_ready = false;
+    // While the object is still, a finger that does not move has the same target at every
+    // sample, hence (branch closest to its own previous solution) the same joints: its first
+    // sample is solved, the others copy it (bit-identical to solving again).
+    std::vector<FingerSample> still(static_cast<std::size_t>(n));
+    const double T = seg ? seg->t1 - seg->t0 : 0;
     for (std::size_t k = first[s]; k < first[s + 1]; ++k) {
-      const PlanState ps = plan.segments.empty() ? evaluate(plan, times[k]) : evaluate_segment(plan, static_cast<int>(s), times[k]);
+      const bool first_sample = k == first[s];
       TrajectorySample& out = traj.samples[k];
       out.t = times[k];
-      out.p = ps.x.head<3>();
-      out.phi = ps.x.segment<3>(3);
-      out.R = ps.R;
+      // The plan's state at t (as evaluate_segment, without allocating).
+      double value = 0, progress = 0;
+      if (seg) {
+        const ScalingValue sv = time_scaling(plan.request.time_scaling, T > 0 ? (times[k] - seg->t0) / T : 1.0);
+        value = seg->start + seg->delta * sv.s;
+        progress = sv.s;
+      }
+      out.p = x0.head<3>();
+      if (coordinate >= 0 && coordinate < 3) out.p[coordinate] = value;
+      out.phi = x0.segment<3>(3);
+      if (coordinate >= 3 && coordinate < 6) out.phi[coordinate - 3] = value;
+      out.R = R0;
+      if (object_moves && coordinate >= 3)  // palm-frame angular velocity: left multiplication
+        out.R = axis_rotation(coordinate - 3, seg->delta * progress) * R0;
       out.fingers.resize(static_cast<std::size_t>(n));
       int in_contact = 0;
       for (int i = 0; i < n; ++i) {
         const std::size_t fi = static_cast<std::size_t>(i);
         const Finger& f = hand.fingers[fi];
         FingerSample& fs = out.fingers[fi];
-        fs.u = ps.x[finger_coordinate(i, 0)];
-        fs.v = ps.x[finger_coordinate(i, 1)];
-        fs.z = ps.x[finger_coordinate(i, 2)];
+        const bool is_moving = i == moving;
+        if (!is_moving && !object_moves && !first_sample) {
+          fs = still[fi];
+          in_contact += fs.contact ? 1 : 0;
+          continue;
+        }
+        fs.u = x0[finger_coordinate(i, 0)];
+        fs.v = x0[finger_coordinate(i, 1)];
+        fs.z = x0[finger_coordinate(i, 2)];
+        if (is_moving) (coordinate - 6) % 3 == 0 ? fs.u = value : (coordinate - 6) % 3 == 1 ? fs.v = value : fs.z = value;
         fs.contact = fs.z == 0;
         in_contact += fs.contact ? 1 : 0;
         Vec3 x_obj;
-        const bool moving = !plan.segments.empty() && plan.segments[s].coordinate >= 6 &&
-                            (plan.segments[s].coordinate - 6) / 3 == i;
-        if (!moving && material_ready) {
+        if (!is_moving && !first_sample) {
           x_obj = material[fi];
         } else {
           const SurfaceCoords c = normalize_coords(domain, {fs.u, fs.v, fs.z + f.tip_radius});
           x_obj = object.lift(c, ProjectionMode::smooth).point;
-          if (!moving) material[fi] = x_obj;
+          if (!is_moving) material[fi] = x_obj;
         }
         fs.tip = out.p + out.R * x_obj;
         const IkBranches br = ik_branches(f, fs.tip, q[fi][0]);
@@ -90,8 +119,8 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
         q[fi] = sol.q;
         st.margin = std::min(st.margin, sol.margin);
         st.fk = std::max(st.fk, (fingertip(f, sol.q) - fs.tip).norm());
+        if (!is_moving && !object_moves) still[fi] = fs;
       }
-      material_ready = true;
       st.contacts = std::min(st.contacts, in_contact);
     }
   });

@@ -133,3 +133,42 @@ TEST(GraspQuality, BadOptionsThrow) {
   bad[0].position.x() = NAN;
   EXPECT_THROW(ferrari_canny_epsilon(bad, Vec3::Zero(), o), Error);
 }
+
+TEST(GraspQuality, FastPathAgreesWithMergedHullOnRandomGrasps) {
+  // The default path (separating-direction shortcut, unmerged 'Q0' hull checked to contain
+  // every point) against qhull's default merged hull, on seeded random grasps of 3 and 4
+  // contacts on an ellipsoid (outward normals), both cone sizes: same force-closure verdict
+  // and the same epsilon to rounding.
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> lat(-1.4, 1.4), lon(-std::numbers::pi, std::numbers::pi);
+  const Vec3 axes(0.7, 1.0, 1.5);
+  int closure = 0, none = 0;
+  double worst = 0;
+  for (int g = 0; g < 240; ++g) {
+    std::vector<GraspContact> c;
+    const int contacts = 3 + g % 2;
+    for (int k = 0; k < contacts; ++k) {
+      const double u = lat(rng), v = lon(rng);
+      const Vec3 s(std::cos(u) * std::cos(v), std::cos(u) * std::sin(v), std::sin(u));
+      c.push_back({axes.cwiseProduct(s), s.cwiseQuotient(axes).normalized()});
+    }
+    GraspQualityOptions fast;
+    fast.cone_edges = g % 4 < 2 ? 8 : 4;
+    fast.torque_scale = 1.5;
+    GraspQualityOptions merged = fast;
+    merged.merged_hull = true;
+    const double ef = ferrari_canny_epsilon(c, Vec3::Zero(), fast), em = ferrari_canny_epsilon(c, Vec3::Zero(), merged);
+    EXPECT_NEAR(ef, em, 1e-12) << "grasp " << g;
+    worst = std::max(worst, std::abs(ef - em));
+    if (em > 1e-9) {
+      ++closure;
+      EXPECT_GT(ef, 0) << "grasp " << g;
+    } else {
+      ++none;
+    }
+  }
+  // Both kinds occur, so both paths were exercised.
+  EXPECT_GT(closure, 20);
+  EXPECT_GT(none, 20);
+  std::printf("fast vs merged hull: %d force-closure, %d not, max |d eps| %.3g\n", closure, none, worst);
+}

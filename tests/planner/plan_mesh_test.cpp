@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "planner_fixture.hpp"
@@ -9,6 +12,7 @@
 #include "strata/geometry/mesh_object.hpp"
 #include "strata/geometry/tessellate.hpp"
 #include "strata/kinematics/finger.hpp"
+#include "strata/planner/object_scaling.hpp"
 #include "strata/planner/palm_flows.hpp"
 
 using namespace strata;
@@ -34,4 +38,80 @@ TEST(PlanMesh, TessellatedEggQuarterTurn) {
     for (const FingerSample& f : t.samples[k].fingers)
       if (f.contact)
         EXPECT_LT(std::abs(mesh.project(t.samples[k].R.transpose() * (f.tip - t.samples[k].p)).coords.z), 1e-9);
+}
+
+namespace {
+
+// The CLI's set-up for a mesh file (app/plan_command.cpp): fitted to the egg's size, lift height
+// min(0.2, a tenth of the smooth shell).
+struct FittedMeshTask {
+  std::unique_ptr<Object> object;
+  PlanRequest request;
+  Plan plan;
+  Trajectory trajectory;
+};
+
+FittedMeshTask fitted_mesh_task(const std::string& file, double angle) {
+  FittedMeshTask t;
+  t.object = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/" + file));
+  t.request.angle = angle;
+  t.request.lift_height = std::min(0.2, 0.1 * t.object->reach(ProjectionMode::smooth).outside);
+  t.plan = plan_manipulation(*t.object, strata::test::test_hand(), t.request);
+  t.trajectory = realise(t.plan, *t.object, strata::test::test_hand(), 0.01);
+  return t;
+}
+
+}  // namespace
+
+TEST(PlanMesh, EllipsoidMeshFullTurn) {
+  // `strata plan --object ellipsoid.off --angle 360` used to fail: first no initial grasp (the
+  // room over a 120-degree lookahead left no force-closure grasp), then stuck relocations (no
+  // finger removable with mu = 0.5). Planned now by the shorter initial lookahead and the
+  // keep-relocatable retry (docs/planner.md); every invariant is checked here independently.
+  const FittedMeshTask t = fitted_mesh_task("ellipsoid.off", 2 * std::numbers::pi);
+  const Plan& p = t.plan;
+  const Hand& hand = strata::test::test_hand();
+  EXPECT_GE(p.summary.relocations, 2);
+  const Mat3 goal = Eigen::AngleAxisd(t.request.angle, Vec3(1, 1, 1).normalized()).toRotationMatrix();
+  EXPECT_LT(rotation_distance(p.final_rotation, goal), 1e-9);
+  EXPECT_LT(p.final_state.head<3>().norm(), 1e-9);
+  // One input per segment, the object moves only with every finger on it, >= 3 contacts.
+  for (const Segment& s : p.segments) {
+    EXPECT_GE(s.contacts.size(), 3u);
+    if (s.coordinate < 6) EXPECT_EQ(s.contacts.size(), 4u);
+  }
+  // Force closure whenever a finger is away (the request's 8-edge cone, recomputed).
+  for (const Segment& s : p.segments) {
+    if (s.contacts.size() == 4u) continue;
+    std::vector<Vec2> uv;
+    for (int c : s.contacts) uv.emplace_back(s.x0[finger_coordinate(c, 0)], s.x0[finger_coordinate(c, 1)]);
+    EXPECT_GE(grasp_epsilon(*t.object, uv, t.request), t.request.min_epsilon * (1 - 1e-9));
+  }
+  EXPECT_GE(p.summary.min_epsilon, t.request.min_epsilon);
+  // Realisation: FK of the joints gives the tip back, joints inside the limits, continuous,
+  // contact tips on the surface (closest-mode distance ~ 0), free tips at the state's height.
+  const Trajectory& tr = t.trajectory;
+  EXPECT_GE(tr.min_contacts, 3);
+  EXPECT_LT(tr.max_fk_error, 1e-9);
+  EXPECT_GT(tr.min_joint_margin, 0);
+  double fk = 0, on_surface = 0, height = 0;
+  for (std::size_t k = 0; k < tr.samples.size(); k += 7) {
+    const TrajectorySample& s = tr.samples[k];
+    for (std::size_t i = 0; i < s.fingers.size(); ++i) {
+      const FingerSample& f = s.fingers[i];
+      EXPECT_TRUE(within_limits(hand.fingers[i], f.q));
+      const Vec3 tip = fingertip(hand.fingers[i], f.q);
+      fk = std::max(fk, (tip - f.tip).norm());
+      const Projection pr = t.object->project(s.R.transpose() * (tip - s.p), ProjectionMode::smooth);
+      if (f.contact)
+        on_surface = std::max(on_surface, std::abs(t.object->project(s.R.transpose() * (tip - s.p)).coords.z));
+      else
+        height = std::max(height, std::abs(pr.coords.z - f.z));
+    }
+  }
+  EXPECT_LT(fk, 1e-9);
+  EXPECT_LT(on_surface, 1e-9);
+  EXPECT_LT(height, 1e-9);
+  std::printf("ellipsoid.off 360 deg: %d relocations, %zu segments, eps_min %.4g, margin_min %.4g rad\n",
+              p.summary.relocations, p.segments.size(), p.summary.min_epsilon, p.summary.min_joint_margin);
 }

@@ -21,6 +21,10 @@ struct GraspQualityOptions {
   double friction = 0.5;      ///< Coulomb coefficient mu > 0
   int cone_edges = 8;         ///< edges of the linearised friction cone (>= 3)
   double torque_scale = 1.0;  ///< length that makes torques commensurate with forces (object radius)
+  /// Reference path: qhull's default merged 6-D hull only, no shortcuts (slower; the same
+  /// epsilon to rounding, tested). Default: an exact separating-direction test for "no force
+  /// closure" first, then an unmerged hull ('Q0') checked to contain every point.
+  bool merged_hull = false;
 };
 
 /// Ferrari-Canny epsilon of the grasp about `center` (the object's origin); 0 without force
