@@ -84,6 +84,7 @@ MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()
   m.build_sign();
   m.build_grid();
   m.build_side_labels();  // uses the search
+  m.build_crossing_references();
 }
 
 MeshProjector::~MeshProjector() = default;

@@ -226,6 +226,7 @@ bool MeshProjector::Impl::inside_by_winding(const Vec3& p, const detail::Candida
     // The ball around p up to its foot holds no surface, so p is on the foot's outer side (w =
     // label) or inner side (w = label + 1), which the local pseudo-normal tells apart.
     if (usable) return side_label[c.face] + ((p - c.tp.point).dot(pseudo) < 0 ? 1 : 0) > 0;
+    if (const auto w = winding_by_crossings(p, c.face)) return *w > 0;
   }
   return winding_number(p) > 0.5;
 }

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "closest_point_triangle.hpp"
@@ -73,6 +74,7 @@ struct MeshProjector::Impl {
   std::vector<int> side_label;       ///< per internal face; kNoLabel near a defect (or empty: unused)
   std::vector<char> vertex_labelled; ///< every incident face has a label
   std::vector<std::array<int, 3>> edge_face;  ///< face across edge k of f (closed manifold meshes)
+  std::vector<Vec3> crossing_reference;  ///< per face: a point with w = label just outside it, NaN if none
   bool edge_labelled(int f, int k) const {
     return side_label[f] != kNoLabel && side_label[edge_face[f][k]] != kNoLabel;
   }
@@ -112,6 +114,10 @@ struct MeshProjector::Impl {
   void build_grid();
   void build_sign();
   void build_side_labels();
+  void build_crossing_references();
+  /// w(p) for a closed mesh by exact crossings from a labelled face next to the foot face;
+  /// nullopt if there is none or the segment is degenerate.
+  std::optional<int> winding_by_crossings(const Vec3& p, int foot_face) const;
   /// Inside test by the winding-number rule: face labels where they apply, else w(p) > 1/2.
   bool inside_by_winding(const Vec3& p, const detail::Candidate& c, const Vec3& pseudo) const;
   /// Nearest face of the grid cell of p (an upper bound for the distance).
