@@ -182,6 +182,30 @@ void collapse(const BinaryTree& bin, const std::vector<Box>& boxes, int b, int w
   for (const auto& [k, c] : inner) collapse(bin, boxes, c, out.nodes[w].child[k], out);
 }
 
+// The leaf's face bounds, fitted (in double) against the stored float centroid and normal.
+LeafBlock make_leaf(const std::vector<std::array<Vec3, 3>>& tri, const std::vector<int>& order, int begin, int count,
+                    double pad, const Vec3& origin) {
+  LeafBlock b{};
+  b.begin = begin, b.count = count;
+  for (int k = 0; k < 4; ++k) {
+    const auto& t = tri[order[begin + std::min(k, count - 1)]];  // unused lanes repeat a face
+    const Vec3 c = (t[0] + t[1] + t[2]) / 3.0 - origin;
+    const Vec3 nrm = (t[1] - t[0]).cross(t[2] - t[0]);
+    const Vec3 n = nrm.norm() > 0 ? Vec3(nrm.normalized()) : Vec3::Zero();
+    b.cx[k] = static_cast<float>(c.x()), b.cy[k] = static_cast<float>(c.y()), b.cz[k] = static_cast<float>(c.z());
+    b.nx[k] = static_cast<float>(n.x()), b.ny[k] = static_cast<float>(n.y()), b.nz[k] = static_cast<float>(n.z());
+    const Vec3 cf(b.cx[k], b.cy[k], b.cz[k]), nf(b.nx[k], b.ny[k], b.nz[k]);
+    double t_max = 0, r_max = 0;
+    for (const auto& v : t) {
+      t_max = std::max(t_max, std::abs(nf.dot(v - origin - cf)));
+      r_max = std::max(r_max, (v - origin - cf).norm());
+    }
+    b.t[k] = round_up(t_max * (1 + 1e-12) + pad);
+    b.r[k] = round_up(r_max * (1 + 1e-12) + pad);
+  }
+  return b;
+}
+
 }  // namespace
 
 DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, void* device, double pad,
@@ -244,6 +268,14 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
     tree.nodes.reserve(bin.nodes.size() / 2 + 1);
     collapse(bin, boxes, 0, 0, tree);
   }
+  // Leaf lanes carry first face << 3 | count until here; they now point at their LeafBlock.
+  for (auto& n : tree.nodes)
+    for (int k = 0; k < n.count; ++k)
+      if (n.child[k] < 0) {
+        const int code = ~n.child[k];
+        tree.leaves.push_back(make_leaf(tri, tree.order, code >> 3, code & 7, pad, origin));
+        n.child[k] = ~static_cast<int>(tree.leaves.size() - 1);
+      }
   return tree;
 }
 

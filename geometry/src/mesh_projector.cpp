@@ -60,18 +60,6 @@ MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()
       m.tri[i] = input[m.orig_of[i]];
     }
   }
-  m.bound.resize(nf);
-  for (std::size_t f = 0; f < nf; ++f) {
-    const auto& t = m.tri[f];
-    auto& b = m.bound[f];
-    b.center = (t[0] + t[1] + t[2]) / 3.0;
-    const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]);
-    b.normal = n.norm() > 0 ? Vec3(n.normalized()) : Vec3::Zero();
-    b.radius = 0;
-    for (const auto& v : t) b.radius = std::max(b.radius, (v - b.center).norm());
-    // The plane bound is exact only if the centre is in the plane; pad for rounding of the normal.
-    b.radius *= 1 + 1e-12;
-  }
   const std::size_t nv = m.mesh.vertices.size();
   m.vf_start.assign(nv + 1, 0);
   for (const auto& f : m.faces)

@@ -72,10 +72,12 @@ std::optional<int> MeshProjector::Impl::winding_by_crossings(const Vec3& p, int 
   while (top > 0) {
     const int code = stack[--top];
     if (code < 0) {
-      const int begin = ~code >> 3, end = begin + (~code & 7);
-      for (int f = begin; f < end; ++f) {
-        if (lower_bound(mid, f) > radius) continue;
-        const auto& t = tri[f];
+      const detail::LeafBlock& leaf = tree.leaves[~code];
+      float lb[4];
+      detail::leaf_lower_bounds(leaf, q, q_scale, lb);
+      for (int k = 0; k < leaf.count; ++k) {
+        if (lb[k] > radius) continue;
+        const auto& t = tri[leaf.begin + k];
         const Point A = point(t[0]), B = point(t[1]), C = point(t[2]);
         const auto op = CGAL::orientation(A, B, C, P), orr = CGAL::orientation(A, B, C, R);
         if (op == CGAL::COPLANAR || orr == CGAL::COPLANAR) return std::nullopt;

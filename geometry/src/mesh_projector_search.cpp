@@ -1,7 +1,7 @@
 // The search of MeshProjector: every face that could be closer than an upper bound is found
 // in the distance tree (Embree-built hierarchy with oriented boxes fitted in double, see
-// internal/distance_tree.hpp) and evaluated exactly; nothing is rounded to float, so the
-// only allowance is for double rounding of the lower bounds.
+// internal/distance_tree.hpp) and evaluated exactly in double; only the pruning bounds are
+// float, with their rounding error subtracted.
 #include <tbb/parallel_for.h>
 
 #include <cmath>
@@ -22,10 +22,11 @@ void prefetch_range(const void* p, std::size_t bytes) {
 void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detail::Candidate>& near) const {
   // Best-first by stack: a node's children that can hold a face within reach are pushed
   // farthest first, so the nearest is opened next and `best` shrinks early; each entry keeps its
-  // bound, re-checked on pop. Box bounds are float with their rounding error subtracted
-  // (distance_tree.hpp), face bounds double with `slack`: no face that could be closer is cut.
+  // bound, re-checked on pop. Box and face bounds are float with their rounding error
+  // subtracted (distance_tree.hpp), `slack` covers the comparison with the double distance:
+  // no face that could be closer is cut.
   struct Entry {
-    int code;  ///< >= 0: wide node; < 0: leaf (~code = first face << 3 | count)
+    int code;  ///< >= 0: wide node; < 0: leaf (~code = its LeafBlock)
     float lb;  ///< lower bound of the distance to its faces
   };
   std::array<Entry, 256> stack;  // <= 3 pending siblings per level, depth <= 48
@@ -41,10 +42,12 @@ void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detai
     const Entry e = stack[--top];
     if (e.lb > reach()) continue;
     if (e.code < 0) {
-      const int begin = ~e.code >> 3, end = begin + (~e.code & 7);
-      for (int f = begin; f < end; ++f) {
-        if (lower_bound(p, f) > reach()) continue;
-        const detail::Candidate c = evaluate(p, f);
+      const detail::LeafBlock& leaf = tree.leaves[~e.code];
+      float lb[4];
+      detail::leaf_lower_bounds(leaf, q, q_scale, lb);
+      for (int k = 0; k < leaf.count; ++k) {
+        if (lb[k] > reach()) continue;
+        const detail::Candidate c = evaluate(p, leaf.begin + k);
         const double d = std::sqrt(c.d2);
         if (d > best + tie_tol) continue;
         near.push_back(c);
@@ -76,9 +79,9 @@ void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detai
         const char* a = reinterpret_cast<const char*>(&tree.nodes[kids[k].code]);
         for (int l = 0; l < 4; ++l) __builtin_prefetch(a + 64 * l);
       } else {
-        const int begin = ~kids[k].code >> 3, count = ~kids[k].code & 7;
-        prefetch_range(&bound[begin], count * sizeof(bound[0]));
-        prefetch_range(&tri[begin], count * sizeof(tri[0]));
+        const detail::LeafBlock& leaf = tree.leaves[~kids[k].code];
+        prefetch_range(&leaf, sizeof(leaf));
+        prefetch_range(&tri[leaf.begin], leaf.count * sizeof(tri[0]));  // (begin/count read from the block)
       }
       stack[top++] = kids[k];
     }

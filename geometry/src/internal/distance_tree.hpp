@@ -25,8 +25,18 @@ struct alignas(64) WideNode {
   float cx[4], cy[4], cz[4];  ///< box centres
   float hx[4], hy[4], hz[4];  ///< half extents along the box's axes
   float a[9][4];              ///< axes, row-major per lane: a[3 r + c][lane]
-  int child[4];               ///< >= 0: wide node index; < 0: leaf, ~child = first face << 3 | face count
+  int child[4];               ///< >= 0: wide node index; < 0: leaf, ~child = index of its LeafBlock
   int count = 0;              ///< lanes in use (1..4)
+};
+
+/// A leaf's faces (at most 4, contiguous in tree order) with a float bound per face: each face
+/// lies in the slab |n . (x - c)| <= t and in the ball |x - c| <= r about its centroid c
+/// (c relative to the tree's origin; n unit, zero for a degenerate face; t, r rounded outward).
+struct alignas(16) LeafBlock {
+  float cx[4], cy[4], cz[4];
+  float nx[4], ny[4], nz[4];
+  float t[4], r[4];
+  int begin = 0, count = 0;  ///< faces [begin, begin + count) in tree order
 };
 
 /// Lower bounds of the distance from q (relative to the tree's origin, in float; q_scale = |q|_1)
@@ -70,11 +80,47 @@ inline void wide_lower_bounds(const WideNode& n, const float q[3], float q_scale
 #endif
 }
 
+/// Lower bounds of the distance from q (as in wide_lower_bounds) to each face of the leaf:
+/// sqrt(max(0, |h| - t)^2 + max(0, rho - r)^2) with h the height over the face plane and rho the
+/// in-plane distance to the centroid, each taken at the edge of its float error (4e-6 (|q|_1 +
+/// |w|_1) + 1e-6 |w|, w = q - c), times (1 - 1e-6). Lanes >= count are meaningless.
+inline void leaf_lower_bounds(const LeafBlock& b, const float q[3], float q_scale, float out[4]) {
+#if defined(__SSE2__)
+  const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps();
+  const __m128 wx = _mm_sub_ps(_mm_set1_ps(q[0]), _mm_load_ps(b.cx));
+  const __m128 wy = _mm_sub_ps(_mm_set1_ps(q[1]), _mm_load_ps(b.cy));
+  const __m128 wz = _mm_sub_ps(_mm_set1_ps(q[2]), _mm_load_ps(b.cz));
+  const __m128 h = _mm_andnot_ps(sign, _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(b.nx), wx), _mm_mul_ps(_mm_load_ps(b.ny), wy)),
+                                                 _mm_mul_ps(_mm_load_ps(b.nz), wz)));
+  const __m128 w = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(wx, wx), _mm_mul_ps(wy, wy)), _mm_mul_ps(wz, wz)));
+  const __m128 w1 = _mm_add_ps(_mm_add_ps(_mm_andnot_ps(sign, wx), _mm_andnot_ps(sign, wy)), _mm_andnot_ps(sign, wz));
+  const __m128 err = _mm_add_ps(_mm_mul_ps(_mm_add_ps(_mm_set1_ps(q_scale), w1), _mm_set1_ps(4e-6f)),
+                                _mm_mul_ps(w, _mm_set1_ps(1e-6f)));
+  const __m128 wl = _mm_max_ps(_mm_sub_ps(w, err), zero), hu = _mm_add_ps(h, err);
+  const __m128 rho = _mm_sqrt_ps(_mm_max_ps(_mm_sub_ps(_mm_mul_ps(wl, wl), _mm_mul_ps(hu, hu)), zero));
+  const __m128 a = _mm_max_ps(_mm_sub_ps(_mm_sub_ps(h, err), _mm_load_ps(b.t)), zero);
+  const __m128 c = _mm_max_ps(_mm_sub_ps(rho, _mm_load_ps(b.r)), zero);
+  _mm_storeu_ps(out, _mm_mul_ps(_mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(a, a), _mm_mul_ps(c, c))), _mm_set1_ps(1 - 1e-6f)));
+#else
+  for (int k = 0; k < 4; ++k) {
+    const float wx = q[0] - b.cx[k], wy = q[1] - b.cy[k], wz = q[2] - b.cz[k];
+    const float h = std::abs(b.nx[k] * wx + b.ny[k] * wy + b.nz[k] * wz);
+    const float w = std::sqrt(wx * wx + wy * wy + wz * wz);
+    const float err = 4e-6f * (q_scale + std::abs(wx) + std::abs(wy) + std::abs(wz)) + 1e-6f * w;
+    const float wl = std::max(w - err, 0.0f), hu = h + err;
+    const float rho = std::sqrt(std::max(wl * wl - hu * hu, 0.0f));
+    const float a = std::max(h - err - b.t[k], 0.0f), c = std::max(rho - b.r[k], 0.0f);
+    out[k] = std::sqrt(a * a + c * c) * (1 - 1e-6f);
+  }
+#endif
+}
+
 /// The hierarchy over a face set. Faces are renumbered so that every node covers a
 /// contiguous range: order[i] is the input index of the i-th face in tree order.
 struct DistanceTree {
   std::vector<WideNode> nodes;  ///< nodes[0] is the root
-  Vec3 origin = Vec3::Zero();   ///< box centres are relative to it
+  std::vector<LeafBlock> leaves;
+  Vec3 origin = Vec3::Zero();   ///< box and face centres are relative to it
   std::vector<int> order;
 };
 

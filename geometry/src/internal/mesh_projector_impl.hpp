@@ -22,14 +22,6 @@ struct Candidate {
   TrianglePoint tp{Vec3::Zero(), Vec3::Zero(), Feature::face};
 };
 
-/// Per-face data for the cheap lower bound used before the exact distance:
-/// plane distance combined with the in-plane distance to the face's bounding circle.
-struct FaceBound {
-  Vec3 center;   ///< centroid, in the face plane
-  Vec3 normal;   ///< unit normal (zero for a degenerate face: bound falls back to the sphere)
-  double radius; ///< max distance from center to a vertex
-};
-
 /// Node of the winding-number hierarchy (clusters of faces with a dipole far field).
 struct WindingNode {
   Vec3 lo, hi;       ///< bounds
@@ -61,7 +53,6 @@ struct MeshProjector::Impl {
   std::vector<std::array<int, 3>> faces;          ///< internal order
   std::vector<int> orig_of, int_of;
   std::vector<std::array<Vec3, 3>> tri;          ///< vertex positions per face (locality)
-  std::vector<detail::FaceBound> bound;
   std::vector<int> vf_start, vf_faces;            ///< vertex -> incident faces (CSR)
 
   // Sign: angle-weighted pseudo-normals (Baerentzen & Aanaes 2005), unit length.
@@ -97,18 +88,6 @@ struct MeshProjector::Impl {
     c.tp = detail::closest_point_on_triangle(p, t[0], t[1], t[2]);
     c.d2 = (p - c.tp.point).squaredNorm();
     return c;
-  }
-
-  /// Cheap lower bound of the distance from p to face f: plane distance combined with the
-  /// in-plane distance to the face's bounding disc.
-  double lower_bound(const Vec3& p, int f) const {
-    const auto& b = bound[f];
-    const Vec3 w = p - b.center;
-    const double h = b.normal.dot(w);
-    const double q2 = std::max(0.0, w.squaredNorm() - h * h);
-    if (q2 <= b.radius * b.radius) return std::abs(h);
-    const double q = std::sqrt(q2) - b.radius;
-    return std::sqrt(h * h + q * q);
   }
 
   void build_grid();
