@@ -43,6 +43,7 @@ void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detai
     if (e.lb > reach()) continue;
     if (e.code < 0) {
       const detail::LeafBlock& leaf = tree.leaves[~e.code];
+      prefetch_range(&tri[leaf.begin], leaf.count * sizeof(tri[0]));  // while the bounds are computed
       float lb[4];
       detail::leaf_lower_bounds(leaf, q, q_scale, lb);
       for (int k = 0; k < leaf.count; ++k) {
@@ -79,9 +80,7 @@ void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detai
         const char* a = reinterpret_cast<const char*>(&tree.nodes[kids[k].code]);
         for (int l = 0; l < 4; ++l) __builtin_prefetch(a + 64 * l);
       } else {
-        const detail::LeafBlock& leaf = tree.leaves[~kids[k].code];
-        prefetch_range(&leaf, sizeof(leaf));
-        prefetch_range(&tri[leaf.begin], leaf.count * sizeof(tri[0]));  // (begin/count read from the block)
+        prefetch_range(&tree.leaves[~kids[k].code], sizeof(detail::LeafBlock));  // its triangles: when opened
       }
       stack[top++] = kids[k];
     }
