@@ -5,6 +5,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#ifdef __linux__
+#include <sys/mman.h>
+#include <unistd.h>
+#endif
 
 #include "strata/geometry/error.hpp"
 #include "strata/kinematics/ik.hpp"
@@ -12,6 +18,62 @@
 #include "strata/planner/time_scaling.hpp"
 
 namespace strata {
+namespace {
+
+// Reserves n elements and, on Linux, asks for transparent huge pages before the elements are
+// constructed (their first touch): a fresh process otherwise takes a page fault per 4 KiB,
+// and the trajectory at 1 ms is ~20 MB (in this sandbox ~12 us per fault, most of a cold
+// realisation). Only advice: without THP the kernel simply uses small pages.
+template <class T>
+void reserve_huge(std::vector<T>& v, std::size_t n) {
+  v.reserve(n);
+#ifdef __linux__
+  const std::size_t bytes = n * sizeof(T);
+  if (bytes < (std::size_t{4} << 20)) return;  // below two huge pages: not worth a system call
+  const auto page = static_cast<std::uintptr_t>(sysconf(_SC_PAGESIZE));
+  const auto begin = reinterpret_cast<std::uintptr_t>(v.data());
+  const std::uintptr_t a = (begin + page - 1) / page * page, b = (begin + bytes) / page * page;
+  if (b > a) madvise(reinterpret_cast<void*>(a), b - a, MADV_HUGEPAGE);
+#endif
+}
+
+}  // namespace
+
+void Trajectory::allocate(std::size_t count, int n) {
+  fingers = n;
+  const std::size_t nf = static_cast<std::size_t>(std::max(n, 0));
+  samples.clear();
+  finger_samples.clear();
+  reserve_huge(samples, count);
+  reserve_huge(finger_samples, count * nf);
+  samples.resize(count);
+  finger_samples.resize(count * nf);
+  for (std::size_t k = 0; k < count; ++k) samples[k].fingers = std::span<FingerSample>(finger_samples.data() + k * nf, nf);
+}
+
+Trajectory::Trajectory(const Trajectory& o)
+    : fingers(o.fingers),
+      dt(o.dt),
+      samples(o.samples),
+      finger_samples(o.finger_samples),
+      max_fk_error(o.max_fk_error),
+      min_joint_margin(o.min_joint_margin),
+      max_joint_step(o.max_joint_step),
+      min_contacts(o.min_contacts) {
+  // Each view moves to the same offset in the copy's storage (views outside it become empty).
+  const FingerSample* base = o.finger_samples.data();
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const std::span<FingerSample> v = o.samples[k].fingers;
+    const bool inside = !v.empty() && v.data() >= base && v.data() + v.size() <= base + o.finger_samples.size();
+    samples[k].fingers = inside ? std::span<FingerSample>(finger_samples.data() + (v.data() - base), v.size())
+                                : std::span<FingerSample>();
+  }
+}
+
+Trajectory& Trajectory::operator=(const Trajectory& o) {
+  if (this != &o) *this = Trajectory(o);
+  return *this;
+}
 
 Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, double dt) {
   if (!(dt > 0)) dt = plan.request.dt;
@@ -21,7 +83,6 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
   const int n = plan.fingers;
   const double T = plan.duration();
   Trajectory traj;
-  traj.fingers = n;
   traj.dt = dt;
   const double steps = std::floor(T / dt + 1e-9);
   require(steps < 5e7, "dt = " + std::to_string(dt) + " gives too many samples for a plan of " + std::to_string(T) + " s");
@@ -29,7 +90,7 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
   std::vector<double> times(count);
   for (std::size_t k = 0; k < count; ++k) times[k] = static_cast<double>(k) * dt;
   if (T - times.back() > 1e-12) times.push_back(T);  // the end pose is always sampled
-  traj.samples.resize(times.size());
+  traj.allocate(times.size(), n);  // one contiguous block for every sample's fingers
 
   const ChartDomain domain = object.domain();
   const std::size_t nseg = std::max<std::size_t>(1, plan.segments.size());
@@ -81,7 +142,6 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
       out.R = R0;
       if (object_moves && coordinate >= 3)  // palm-frame angular velocity: left multiplication
         out.R = axis_rotation(coordinate - 3, seg->delta * progress) * R0;
-      out.fingers.resize(static_cast<std::size_t>(n));
       int in_contact = 0;
       for (int i = 0; i < n; ++i) {
         const std::size_t fi = static_cast<std::size_t>(i);
@@ -108,12 +168,13 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
           if (!is_moving) material[fi] = x_obj;
         }
         fs.tip = out.p + out.R * x_obj;
-        const IkBranches br = ik_branches(f, fs.tip, q[fi][0]);
-        const int b = select_branch(br, q[fi]);
-        if (b < 0)
+        // = select_branch(ik_branches(...)), without building the branches it would discard.
+        const std::optional<IkSolution> best = closest_branch(f, fs.tip, q[fi]);
+        if (!best)
           throw Error("realisation: finger " + std::to_string(i + 1) + " cannot reach its target at t = " +
-                      std::to_string(times[k]) + " (reach error " + std::to_string(br.reach_error) + ")");
-        const IkSolution& sol = br.solutions[static_cast<std::size_t>(b)];
+                      std::to_string(times[k]) + " (reach error " +
+                      std::to_string(ik_branches(f, fs.tip, q[fi][0]).reach_error) + ")");
+        const IkSolution& sol = *best;
         if (k > first[s] || s > 0) st.jump = std::max(st.jump, (sol.q - q[fi]).cwiseAbs().maxCoeff());
         fs.q = sol.q;
         q[fi] = sol.q;

@@ -44,6 +44,11 @@ IkBranches ik_branches(const Finger& finger, const Eigen::Vector3d& target, doub
 /// Index of the within-limits branch closest (Euclidean in q) to q_prev, or -1 if none.
 int select_branch(const IkBranches& branches, const JointVec& q_prev);
 
+/// The branch select_branch(ik_branches(finger, target, q_ref[0]), q_ref) picks, identical to it,
+/// or nullopt if no branch is within the limits (or the target is out of reach). Cheaper: the
+/// discarded branches are not built (the tracked hot path of the planner and the realisation).
+std::optional<IkSolution> closest_branch(const Finger& finger, const Eigen::Vector3d& target, const JointVec& q_ref);
+
 /// Non-throwing IK: the within-limits branch closest to q_ref (branch continuity), or nullopt.
 std::optional<JointVec> try_ik(const Finger& finger, const Eigen::Vector3d& target, const JointVec& q_ref);
 
