@@ -3,6 +3,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 
@@ -19,6 +20,16 @@ constexpr int kScreenEdges = 4;
 
 // Initial grasp refinement: candidates tried per finger and round of coordinate ascent.
 constexpr int kTop = 10;
+// Relocation paths: largest spatial gap between two IK samples of a chart leg, and how often
+// an interval may be halved to get there (a cap for degenerate charts).
+constexpr double kMaxTipGap = 2 * kLengthResolution;
+constexpr int kMaxTipSplits = 12;
+// Relocation staircase (surface-spread candidates): one waypoint every this much in space.
+constexpr double kChordStep = 2 * kLengthResolution;
+// The stretch of a leg (duration floor) is measured on chords at most this long.
+constexpr double kStretchGap = 0.5 * kLengthResolution;
+// Rounds of the graded search (initial_grasp with thorough = true).
+constexpr int kWideRounds = 8;
 
 // Ranking of candidates: more room, then more margin, then the lower candidate index (a
 // total order, so a ranking never depends on which other candidates were scored).
@@ -225,37 +236,92 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
   }
   RelocationPath best;
   best.to = to;
-  for (bool u_first : {true, false}) {
-    const Vec2 corner = u_first ? Vec2(to.x(), from.y()) : Vec2(from.x(), to.y());
-    const int nz = std::max(2, static_cast<int>(std::ceil(h / kLengthResolution)));
-    const int n1 = ctx.chart_samples((corner - from).norm()), n2 = ctx.chart_samples((to - corner).norm());
-    const int total = nz + n1 + n2 + nz;
-    auto target = [&](int k) -> Vec3 {
-      Vec2 uv;
-      double z;
-      if (k < nz) {
-        uv = from, z = h * (k + 1) / nz;
-      } else if (k < nz + n1) {
-        uv = from + (corner - from) * (double(k - nz + 1) / n1), z = h;
-      } else if (k < nz + n1 + n2) {
-        uv = corner + (to - corner) * (double(k - nz - n1 + 1) / n2), z = h;
-      } else {
-        uv = to, z = h * (1.0 - double(k - nz - n1 - n2 + 1) / nz);
+  const int nz = std::max(2, static_cast<int>(std::ceil(h / kLengthResolution)));
+  // Follows the path lift - chart legs through `corners` (each differing from the previous point
+  // in one coordinate) at height h - put down. The chart legs are sampled every chart
+  // resolution, and where two samples are more than kMaxTipGap apart in space (a chart that
+  // squeezes much surface into little (u, v), as disk parameterisations of closed meshes do)
+  // the interval is halved until they are not, so that IK is checked densely in space; the
+  // largest |d tip| / |d(u, v)| seen is the leg's stretch. Keeps the path if it is feasible and
+  // has more margin than the best so far.
+  auto try_path = [&](const std::vector<Vec2>& corners) {
+    std::vector<Vec3> tips;
+    tips.reserve(static_cast<std::size_t>(2 * nz + 64));
+    for (int k = 0; k < nz; ++k) tips.push_back(ctx.tip(finger, from, h * (k + 1) / nz));
+    std::vector<double> stretch(corners.size(), 0.0);
+    auto leg = [&](const Vec2& a, const Vec2& b, int n, double& leg_stretch) {
+      const double length = (b - a).norm();
+      // |d tip| / |d(u, v)| over (t0, t1]: the chord's, refined by halving (lifts only, no IK)
+      // while the chord is longer than kStretchGap, so that a stretch concentrated inside the
+      // interval is seen.
+      auto stretch_of = [&](auto&& self, double t0, double t1, const Vec3& p0, const Vec3& p1, int depth) -> double {
+        if (depth >= kMaxTipSplits || (p1 - p0).norm() <= kStretchGap) return (p1 - p0).norm() / ((t1 - t0) * length);
+        const double tm = 0.5 * (t0 + t1);
+        const Vec3 pm = ctx.tip(finger, a + (b - a) * tm, h);
+        return std::max(self(self, t0, tm, p0, pm, depth + 1), self(self, tm, t1, pm, p1, depth + 1));
+      };
+      // Splits the parameter interval (t0, t1] whose end tips are p0 and p1, appending its tips.
+      auto split = [&](auto&& self, double t0, double t1, const Vec3& p0, const Vec3& p1, int depth) -> void {
+        if (depth < kMaxTipSplits && (p1 - p0).norm() > kMaxTipGap) {
+          const double tm = 0.5 * (t0 + t1);
+          const Vec3 pm = ctx.tip(finger, a + (b - a) * tm, h);
+          self(self, t0, tm, p0, pm, depth + 1);
+          self(self, tm, t1, pm, p1, depth + 1);
+          return;
+        }
+        if (length > 0) leg_stretch = std::max(leg_stretch, stretch_of(stretch_of, t0, t1, p0, p1, 0));
+        tips.push_back(p1);
+      };
+      for (int j = 1; j <= n; ++j) {
+        const Vec3 p0 = tips.back();
+        const Vec3 p1 = ctx.tip(finger, a + (b - a) * (double(j) / n), h);
+        split(split, double(j - 1) / n, double(j) / n, p0, p1, 0);
       }
-      return pose.apply(ctx.tip(finger, uv, z));
     };
-    const Track t = follow(f, q_start, total, target, margin);
+    Vec2 at = from;
+    for (std::size_t k = 0; k < corners.size(); ++k) {
+      leg(at, corners[k], ctx.chart_samples((corners[k] - at).norm()), stretch[k]);
+      at = corners[k];
+    }
+    for (int k = 0; k < nz; ++k) tips.push_back(ctx.tip(finger, to, h * (1.0 - double(k + 1) / nz)));
+    const Track t = follow(f, q_start, static_cast<int>(tips.size()),
+                           [&](int k) { return pose.apply(tips[static_cast<std::size_t>(k)]); }, margin);
     if (t.ok && (!best.ok || t.min_margin > best.min_margin)) {
       best.ok = true;
-      best.u_first = u_first;
+      best.u_first = corners.front().y() == from.y();
       best.min_margin = t.min_margin;
       best.q_end = t.q;
+      best.corners = corners;
+      best.stretch = stretch;
     }
+  };
+  // u then v, or v then u.
+  for (bool u_first : {true, false}) try_path({u_first ? Vec2(to.x(), from.y()) : Vec2(from.x(), to.y()), to});
+  if (best.ok || ctx.candidate_source != CandidateSource::surface_spread) return best;
+  // On a chart that squeezes the surface, both L-shaped paths often sweep over far parts of the
+  // object (docs/planner.md). Then: a staircase along the surface, through the (u, v) of the
+  // closest points to the straight segment between the two contacts (one every kChordStep in
+  // space), each step u then v; small in (u, v), so it stays near the surface between them.
+  const Vec3 p0 = ctx.surface(from).point, p1 = ctx.surface(to).point;
+  const int steps = std::max(2, static_cast<int>(std::ceil((p1 - p0).norm() / kChordStep)));
+  std::vector<Vec2> corners;
+  Vec2 at = from;
+  for (int k = 1; k <= steps; ++k) {
+    Vec2 w = to;
+    if (k < steps) {
+      const Projection pr = ctx.object.project(p0 + (p1 - p0) * (double(k) / steps), ProjectionMode::closest);
+      if (!pr.has_uv) return best;
+      w = Vec2(pr.coords.u, pr.coords.v);
+    }
+    if (w.x() != at.x()) corners.emplace_back(w.x(), at.y());
+    if (w.y() != at.y()) corners.push_back(w);
+    at = w;
   }
+  if (!corners.empty()) try_path(corners);
   return best;
 }
 
-GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& poses) {
+GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& poses, bool thorough) {
   const int n = ctx.fingers;
   const PlanRequest& req = ctx.request;
   GraspChoice g;
@@ -288,23 +354,23 @@ GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& po
     return g;
   }
 
-  // Candidates per finger: the grid plus the projection of the fingertip's home position.
+  // Candidates per finger: the context's candidates plus the projection of the fingertip's home position.
   std::vector<LazyCandidates> lazy;
   lazy.reserve(static_cast<std::size_t>(n));
   const std::vector<Vec3> homes = home_fingertips(ctx.hand);
   for (int i = 0; i < n; ++i) {
     const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(i)];
     std::vector<SurfaceSample> c;
-    c.reserve(ctx.grid.size() + 1);
+    c.reserve(ctx.candidates.size() + 1);
     // Closest mode: a home fingertip may lie far outside a mesh's thin smooth shell, and
     // only its foot point's (u, v) is wanted here (both modes share the chart).
     const Projection pr = ctx.object.project(poses[0].R.transpose() * (homes[static_cast<std::size_t>(i)] - poses[0].p),
                                              ProjectionMode::closest);
     if (pr.has_uv) c.push_back(ctx.surface(Vec2(pr.coords.u, pr.coords.v)));
-    c.insert(c.end(), ctx.grid.begin(), ctx.grid.end());
+    c.insert(c.end(), ctx.candidates.begin(), ctx.candidates.end());
     lazy.emplace_back(ctx, i, f.q_home, poses, std::move(c));
     if (lazy.back().best_room() < 0)
-      throw Error("finger " + std::to_string(i + 1) + " (" + f.name + ") of hand '" + ctx.hand.name +
+      throw CandidateFailure("finger " + std::to_string(i + 1) + " (" + f.name + ") of hand '" + ctx.hand.name +
                   "' cannot touch object '" + ctx.object.name() +
                   "' inside its joint limits (margin " + std::to_string(req.joint_margin) +
                   " rad); scale the object to the hand or move the hand");
@@ -355,6 +421,62 @@ GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& po
       }
     }
   }
+  if (best < req.min_epsilon && thorough) {
+    // Graded search (docs/planner.md): the ascent above sees nothing while every grasp with one
+    // finger away has epsilon 0, which is the rule on irregular objects (cow.off: no start and
+    // no single move has one). So rank grasps by (how many one-finger-away grasps are force
+    // closure, then the sum of their epsilons, then epsilon of the whole grasp; a complete grasp
+    // is ranked by its min instead of the sum), and take the best single-finger move over up to
+    // kWide candidates per finger spread over those with at least half the best room.
+    struct Grade {
+      int closed = 0;
+      double hold = 0, all = 0;
+      bool operator>(const Grade& o) const {
+        if (closed != o.closed) return closed > o.closed;
+        if (hold != o.hold) return hold > o.hold;
+        return all > o.all;
+      }
+    };
+    auto grade = [&](const std::vector<std::size_t>& p) {
+      const std::vector<SurfaceSample> c = contacts_of(p);
+      Grade gr;
+      double sum = 0, low = kInf;
+      for (int j = 0; j < n; ++j) {
+        std::vector<SurfaceSample> rest;
+        for (int k = 0; k < n; ++k)
+          if (k != j) rest.push_back(c[static_cast<std::size_t>(k)]);
+        const double e = ctx.epsilon(rest, kScreenEdges);
+        if (e >= req.min_epsilon) ++gr.closed;
+        sum += e;
+        low = std::min(low, e);
+      }
+      gr.hold = gr.closed == n ? low : sum;
+      // Only a tie-break among grasps with no force-closure hold (then hold = 0): skip the hull otherwise.
+      if (gr.closed == 0) gr.all = ctx.epsilon(c, kScreenEdges);
+      return gr;
+    };
+    constexpr int kWide = 64;
+    Grade top = grade(pick);
+    for (int round = 0; round < kWideRounds && top.closed < n; ++round) {
+      bool moved = false;
+      for (int i = 0; i < n; ++i) {
+        const auto& s = lazy[static_cast<std::size_t>(i)].ranking();
+        int usable = 0;
+        while (usable < static_cast<int>(s.size()) && s[static_cast<std::size_t>(usable)].room * 2 >= s[0].room) ++usable;
+        const int tries = std::min(kWide, usable);
+        for (int k = 0; k < tries; ++k) {
+          auto trial = pick;
+          trial[static_cast<std::size_t>(i)] = static_cast<std::size_t>(s[static_cast<std::size_t>(k * usable / tries)].index);
+          const Grade gr = grade(trial);
+          if (gr > top) top = gr, pick = trial, moved = true;
+          if (top.closed == n) break;  // found: no need to look further
+        }
+        if (top.closed == n) break;
+      }
+      if (!moved) break;
+    }
+    best = top.closed == n ? quality(contacts_of(pick)) : 0;
+  }
   g.hold_epsilon = best;
   if (best < req.min_epsilon) return g;  // found = false: the caller decides
   g.found = true;
@@ -381,17 +503,17 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
   // hand's natural, well spread grasp); then relax to any candidate better than staying.
   //
   // Only the best room, pool membership (room >= threshold) and the chosen candidate's room
-  // matter, so candidates are examined lazily, nearest to home first (ties: lower grid index):
+  // matter, so candidates are examined lazily, nearest to home first (ties: lower candidate index):
   // a cheap upper bound on the room (room_bound) rules most of them out, and the others are
   // tracked only as far as needed (uncapped until one reaches `full`, which fixes the best
   // room; then up to the threshold). Blocks are examined in parallel; the choice depends only
   // on the candidates' values, never on the evaluation order, so it is the one a full scoring
   // of every candidate would make.
   const Vec3 home = fingertip(ctx.hand.fingers[fi], ctx.hand.fingers[fi].q_home);
-  const std::size_t nc = ctx.grid.size();
+  const std::size_t nc = ctx.candidates.size();
   std::vector<double> dist(nc);
   std::vector<int> order(nc);
-  for (std::size_t c = 0; c < nc; ++c) dist[c] = (pose.apply(ctx.grid[c].point) - home).norm(), order[c] = static_cast<int>(c);
+  for (std::size_t c = 0; c < nc; ++c) dist[c] = (pose.apply(ctx.candidates[c].point) - home).norm(), order[c] = static_cast<int>(c);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     return dist[static_cast<std::size_t>(a)] != dist[static_cast<std::size_t>(b)]
                ? dist[static_cast<std::size_t>(a)] < dist[static_cast<std::size_t>(b)]
@@ -413,7 +535,7 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
   auto prepare = [&](std::size_t from, std::size_t to, int min_bound, int cap) {
     tbb::parallel_for(from, std::min(to, nc), [&](std::size_t k) {
       Lazy& l = lazy[static_cast<std::size_t>(order[k])];
-      const SurfaceSample& cand = ctx.grid[static_cast<std::size_t>(order[k])];
+      const SurfaceSample& cand = ctx.candidates[static_cast<std::size_t>(order[k])];
       if (l.bound == kUnknown) l.bound = room_bound(ctx, finger, poses, cand);
       if (l.bound < std::max(min_bound, 1) || l.cap >= cap || (l.cap > 0 && l.score.room < l.cap)) return;
       l.score = score_candidate(ctx, finger, q_now, poses, cand, cap);
@@ -468,14 +590,14 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
           // Every grasp with one other finger away, after the move (the one without this
           // finger is the caller's hold grasp).
           std::vector<SurfaceSample> after = contacts;
-          after[fi] = ctx.grid[c];
+          after[fi] = ctx.candidates[c];
           relocatable[c] = ctx.min_hold_epsilon(after, finger, kScreenEdges) >= ctx.request.min_epsilon ? 1 : 0;
         }
         if (relocatable[c] != 1) continue;
       }
       if (path_ok[c] < 0) {
         path_ok[c] = 0;
-        const SurfaceSample& cand = ctx.grid[c];
+        const SurfaceSample& cand = ctx.candidates[c];
         bool screen = true;
         if (help >= 0) {
           std::vector<SurfaceSample> rest;
@@ -490,14 +612,14 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
       }
       if (path_ok[c] != 1) continue;
       RelocationChoice choice;
-      choice.target = ctx.grid[c];
+      choice.target = ctx.candidates[c];
       choice.target.uv = paths[c].to;  // unwrapped
       choice.path = paths[c];
       // The caller compares the room with staying: report it exactly (rescore if it was capped).
       const Lazy& l = lazy[c];
       choice.room = (l.score.room < l.cap || l.cap >= full)
                         ? l.score.room
-                        : score_candidate(ctx, finger, q_now, poses, ctx.grid[c], full).room;
+                        : score_candidate(ctx, finger, q_now, poses, ctx.candidates[c], full).room;
       return choice;
     }
   }

@@ -21,13 +21,20 @@ struct CandidateScore {
 CandidateScore score_candidate(const PlannerContext& ctx, int finger, const JointVec& q_ref,
                                const std::vector<Pose>& poses, const SurfaceSample& candidate, int cap);
 
-/// The lift - move u - move v - put down path of a relocation (or v before u), checked by IK.
+/// The lift - move u - move v - put down path of a relocation (or v before u, or a staircase of
+/// such moves), checked by IK.
 struct RelocationPath {
   bool ok = false;
   bool u_first = true;
   Vec2 to = Vec2::Zero();  ///< destination with v unwrapped next to the start (shortest way round)
   double min_margin = 0;
   JointVec q_end = JointVec::Zero();
+  /// Points at height h the fingertip goes through after lifting, in order (the last is `to`),
+  /// each differing from the previous one in u or in v only: {corner, to} for the L-shaped
+  /// paths, more for a staircase (surface-spread candidates, docs/planner.md).
+  std::vector<Vec2> corners;
+  /// Per chart leg (to corners[k]): largest |d fingertip| / |d(u, v)| sampled (object frame).
+  std::vector<double> stretch;
 };
 
 /// Checks the relocation of finger from `from` to `to` at pose (object still), starting at q_start.
@@ -37,16 +44,18 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
 /// Step 1: initial contacts and joints. poses[0] is the initial pose, then the first motion.
 /// Explicit contacts that are unusable throw strata::Error; a search that finds no grasp whose
 /// one-finger-away grasps are all force closure returns found = false (with the best epsilon).
+/// thorough: if the coordinate ascent on min epsilon fails, a graded search follows
+/// (docs/planner.md), for objects where no single move gives any force-closure grasp.
 struct GraspChoice {
   bool found = false;
   std::vector<SurfaceSample> contacts;
   std::vector<JointVec> q;
   double hold_epsilon = 0;  ///< min over one-finger-away grasps (4-edge cone, conservative)
 };
-GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& poses);
+GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& poses, bool thorough);
 
 /// Step 6 choice for finger i: a candidate with more room than its current contact (at least
-/// 3/4 of the best room if possible), closest to the finger's home fingertip (ties: lower grid
+/// 3/4 of the best room if possible), closest to the finger's home fingertip (ties: lower candidate
 /// index), whose relocation path is feasible; nullopt if none. (The hold grasp is checked by the
 /// caller.) With ctx.keep_relocatable, candidates after which every grasp with one finger away
 /// stays force closure come first, and the search is exhaustive (docs/planner.md).

@@ -38,13 +38,14 @@ class PlanBuilder {
   Pose pose() const { return {x.head<3>(), R}; }
 
   // Appends a flow of `coordinate` by delta; q_end are the joints at its end.
+  // min_duration: a floor on the flow's duration (chart flows over a stretched chart).
   void add(int coordinate, double delta, const std::vector<int>& contacts, int step, int relocation,
-           const std::vector<JointVec>& q_end) {
+           const std::vector<JointVec>& q_end, double min_duration = 0) {
     if (delta == 0) return;
     check_stratum(coordinate, contacts);
     Segment s;
     s.t0 = t;
-    s.t1 = t + duration(coordinate, delta);
+    s.t1 = t + std::max(duration(coordinate, delta), min_duration);
     s.coordinate = coordinate;
     s.start = x[coordinate];
     s.delta = delta;
@@ -206,13 +207,20 @@ detail::GraspChoice initial_grasp(const PlannerContext& ctx, double f_max) {
   double best = 0;
   // More steps than the whole motion has would give the same poses.
   const int most = std::clamp(static_cast<int>(std::ceil(1 / f_max)), 1, kLookahead);
-  for (int steps = most; steps >= 1; --steps) {
-    const detail::GraspChoice g = detail::initial_grasp(ctx, lookahead(r, Pose{}, f_max, 1.0, steps));
-    if (g.found) return g;
-    best = std::max(best, g.hold_epsilon);
-    if (!r.initial_contacts.empty()) break;  // explicit contacts do not depend on the lookahead
-  }
-  throw Error("no initial grasp found on object '" + ctx.object.name() +
+  // Then, if none is found, the same with the graded search (detail::initial_grasp, thorough),
+  // which is only needed on irregular objects; grasps found the first way stay as they were.
+  // Surface-spread candidates (irregular objects) get the graded search at once (it starts with
+  // the same ascent).
+  std::vector<bool> passes{false, true};
+  if (ctx.candidate_source == detail::CandidateSource::surface_spread) passes = {true};
+  for (const bool thorough : passes)
+    for (int steps = most; steps >= 1; --steps) {
+      const detail::GraspChoice g = detail::initial_grasp(ctx, lookahead(r, Pose{}, f_max, 1.0, steps), thorough);
+      if (g.found) return g;
+      best = std::max(best, g.hold_epsilon);
+      if (!r.initial_contacts.empty()) break;  // explicit contacts do not depend on the lookahead
+    }
+  throw detail::CandidateFailure("no initial grasp found on object '" + ctx.object.name() +
               "' whose grasps with one finger away are force closure (best epsilon " + std::to_string(best) +
               ", need " + std::to_string(r.min_epsilon) + " with mu = " + std::to_string(r.friction) +
               "); try a larger friction coefficient or explicit initial contacts");
@@ -222,8 +230,17 @@ detail::GraspChoice initial_grasp(const PlannerContext& ctx, double f_max) {
 
 std::vector<Vec2> choose_initial_grasp(const Object& object, const Hand& hand, const PlanRequest& request) {
   check_inputs(object, hand, request);
-  PlannerContext ctx(object, hand, request);
-  const auto g = initial_grasp(ctx, step_fraction(request));
+  const detail::CandidateSource first = detail::preferred_candidates(object.domain());
+  detail::GraspChoice g;
+  try {
+    g = initial_grasp(PlannerContext(object, hand, request, first), step_fraction(request));
+  } catch (const detail::CandidateFailure& e) {
+    try {
+      g = initial_grasp(PlannerContext(object, hand, request, detail::other_candidates(first)), step_fraction(request));
+    } catch (const detail::CandidateFailure&) {
+      throw Error(e.what());
+    }
+  }
   std::vector<Vec2> out;
   for (const auto& s : g.contacts) out.push_back(s.uv);
   return out;
@@ -232,13 +249,14 @@ std::vector<Vec2> choose_initial_grasp(const Object& object, const Hand& hand, c
 namespace {
 
 // Thrown by plan_with when the relocation phases cannot let the motion through.
-struct GoalNotReachable : Error {
-  using Error::Error;
+struct GoalNotReachable : detail::CandidateFailure {
+  using CandidateFailure::CandidateFailure;
 };
 
-// Steps 1-6 with one relocation policy (PlannerContext::keep_relocatable).
-Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& request, bool keep_relocatable) {
-  PlannerContext ctx(object, hand, request);
+// Steps 1-6 with one candidate source and one relocation policy (PlannerContext::keep_relocatable).
+Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& request, detail::CandidateSource source,
+               bool keep_relocatable) {
+  PlannerContext ctx(object, hand, request, source);
   ctx.keep_relocatable = keep_relocatable;
   const int n = ctx.fingers;
   const PlanRequest& r = request;
@@ -340,8 +358,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
           min_margin = std::min(min_margin, choice->path.min_margin);
           // Moving-off flow z_i: 0 -> h, moving-on flows u_i, v_i at height h, z_i: h -> 0.
           const std::vector<int> holding = all_but(n, i);
-          const Vec2 from = rel.from, to = rel.to;
-          const Vec2 corner = choice->path.u_first ? Vec2(to.x(), from.y()) : Vec2(from.x(), to.y());
+          const Vec2 from = rel.from;
           const double h = r.lift_height;
           // Joints at each flow's end: IK branch closest to the previous flow's end (the path
           // check followed the same path densely, so this is the continuous branch).
@@ -355,12 +372,21 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
             return qs;
           };
           const int zc = finger_coordinate(i, 2);
-          const int first = choice->path.u_first ? finger_coordinate(i, 0) : finger_coordinate(i, 1);
-          const int second = choice->path.u_first ? finger_coordinate(i, 1) : finger_coordinate(i, 0);
-          const int fa = choice->path.u_first ? 0 : 1, sa = 1 - fa;
+          // A chart leg lasts long enough for the fingertip's peak speed to stay below
+          // kMaxFreeTipSpeed at the leg's stretch (longer only on charts that squeeze the surface).
+          auto leg_floor = [&](double delta, double stretch) {
+            return peak_rate(r.time_scaling) * std::abs(delta) * stretch / detail::kMaxFreeTipSpeed;
+          };
           b.add(zc, h, holding, -1, id, joints_at(from, h));
-          b.add(first, (corner - from)[fa], holding, -1, id, joints_at(corner, h));
-          b.add(second, (to - corner)[sa], holding, -1, id, joints_at(to, h));
+          // The chart legs (u then v, v then u, or a staircase): each moves one coordinate.
+          Vec2 at = from;
+          for (std::size_t k = 0; k < choice->path.corners.size(); ++k) {
+            const Vec2& next = choice->path.corners[k];
+            const int axis = next.x() != at.x() ? 0 : 1;
+            const double d = (next - at)[axis];
+            b.add(finger_coordinate(i, axis), d, holding, -1, id, joints_at(next, h), leg_floor(d, choice->path.stretch[k]));
+            at = next;
+          }
           std::vector<JointVec> q_down = b.q;
           q_down[static_cast<std::size_t>(i)] = choice->path.q_end;
           b.add(zc, -h, holding, -1, id, q_down);
@@ -412,17 +438,32 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
 Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest& request) {
   const auto clock_start = std::chrono::steady_clock::now();
   check_inputs(object, hand, request);
+  // Steps 1-6 with one candidate source: the first relocation policy, and if the motion gets
+  // stuck (the relocations chose contacts that left too few fingers removable) again with
+  // contacts that keep every one-finger-away grasp force closure whenever a candidate allows it.
+  auto plan_from = [&](detail::CandidateSource source) {
+    try {
+      return plan_with(object, hand, request, source, false);
+    } catch (const GoalNotReachable& first) {
+      try {
+        return plan_with(object, hand, request, source, true);
+      } catch (const GoalNotReachable&) {
+        throw GoalNotReachable(first.what());
+      }
+    }
+  };
+  // The preferred candidates first; if they cannot plan the task (no initial grasp, a finger
+  // touching none of them, the motion stuck), the other source (docs/planner.md, "Candidates").
+  // Errors report the first source's failure.
+  const detail::CandidateSource first = detail::preferred_candidates(object.domain());
   Plan plan;
   try {
-    plan = plan_with(object, hand, request, false);
-  } catch (const GoalNotReachable& first) {
-    // The relocations chose contacts that left too few fingers removable (some grasp with one
-    // finger away not force closure) and the motion got stuck: plan again choosing contacts
-    // that keep every one-finger-away grasp force closure whenever a candidate allows it.
+    plan = plan_from(first);
+  } catch (const detail::CandidateFailure& e) {
     try {
-      plan = plan_with(object, hand, request, true);
-    } catch (const GoalNotReachable&) {
-      throw Error(first.what());
+      plan = plan_from(detail::other_candidates(first));
+    } catch (const detail::CandidateFailure&) {
+      throw Error(e.what());
     }
   }
   plan.summary.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();

@@ -2,29 +2,103 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+
+#include <tbb/parallel_for.h>
 
 #include "strata/geometry/error.hpp"
 #include "strata/planner/grasp_quality.hpp"
 
 namespace strata::detail {
 
-PlannerContext::PlannerContext(const Object& o, const Hand& h, const PlanRequest& r)
-    : object(o), hand(h), request(r), fingers(h.size()) {
+CandidateSource preferred_candidates(const ChartDomain& domain) {
+  return domain.u_poles && domain.v_periodic ? CandidateSource::chart_grid : CandidateSource::surface_spread;
+}
+
+CandidateSource other_candidates(CandidateSource source) {
+  return source == CandidateSource::chart_grid ? CandidateSource::surface_spread : CandidateSource::chart_grid;
+}
+
+std::vector<SurfaceSample> surface_spread_samples(const Object& object, int count) {
+  const ChartDomain domain = object.domain();
+  const Box3 b = object.bounds();
+  const Vec3 centre = b.center();
+  const double radius = 0.5 * b.diagonal();
+  // Points on spheres inside and around the object: the outer ones reach the convex parts, the
+  // inner ones the recesses and the sides of protrusions a far point never projects to.
+  constexpr int kDirections = 1024;
+  constexpr double kShells[] = {0.125, 0.25, 0.5, 0.75, 1.0, 1.25};
+  const double golden_angle = 3.141592653589793 * (3 - std::sqrt(5.0));
+  std::vector<Vec3> points;
+  points.reserve(std::size(kShells) * kDirections);
+  for (const double shell : kShells)
+    for (int k = 0; k < kDirections; ++k) {
+      const double z = 1 - (2 * k + 1.0) / kDirections, r = std::sqrt(1 - z * z), a = k * golden_angle;
+      points.push_back(centre + shell * radius * Vec3(r * std::cos(a), r * std::sin(a), z));
+    }
+  const std::vector<Projection> feet = object.project_all(points, ProjectionMode::closest);
+  std::vector<const Projection*> pool;
+  pool.reserve(feet.size());
+  for (const Projection& p : feet)
+    if (p.has_uv && p.point.allFinite()) pool.push_back(&p);
+  // Farthest-point sampling: each pick is the pool point farthest from the picks so far (ties:
+  // the lower index), so the picks cover the projected points about evenly, whatever the chart.
+  std::vector<std::size_t> picks;
+  const std::size_t want = std::min(pool.size(), static_cast<std::size_t>(std::max(count, 0)));
+  std::vector<double> gap(pool.size(), std::numeric_limits<double>::infinity());
+  std::size_t next = 0;
+  while (picks.size() < want) {
+    picks.push_back(next);
+    const Vec3 x = pool[next]->point;
+    std::size_t far = 0;
+    for (std::size_t k = 0; k < pool.size(); ++k) {
+      gap[k] = std::min(gap[k], (pool[k]->point - x).squaredNorm());
+      if (gap[k] > gap[far]) far = k;
+    }
+    next = far;
+  }
+  // Back to chart coordinates: the sample is what the planner will touch, lift(u, v, 0).
+  std::vector<SurfaceSample> out(picks.size());
+  std::vector<char> ok(picks.size(), 0);
+  tbb::parallel_for(std::size_t{0}, picks.size(), [&](std::size_t k) {
+    const Projection& p = *pool[picks[k]];
+    try {
+      const SurfaceCoords c = normalize_coords(domain, {p.coords.u, p.coords.v, 0.0});
+      const Lifted l = object.lift(c, ProjectionMode::smooth);
+      if (!l.point.allFinite() || !l.normal.allFinite()) return;
+      out[k] = {Vec2(c.u, c.v), l.point, l.normal};
+      ok[k] = 1;
+    } catch (const Error&) {
+    }
+  });
+  std::vector<SurfaceSample> kept;
+  kept.reserve(out.size());
+  for (std::size_t k = 0; k < out.size(); ++k)
+    if (ok[k]) kept.push_back(out[k]);
+  return kept;
+}
+
+PlannerContext::PlannerContext(const Object& o, const Hand& h, const PlanRequest& r, CandidateSource source)
+    : object(o), hand(h), request(r), fingers(h.size()), candidate_source(source) {
   domain = o.domain();
   const Box3 b = o.bounds();
   torque_scale = 0.5 * (b.hi - b.lo).maxCoeff();
   require(std::isfinite(torque_scale) && torque_scale > 0, "object '" + o.name() + "' has empty bounds");
   chart_span = std::max(domain.u_max - domain.u_min, domain.v_max - domain.v_min);
-  // Candidate contacts: a cell-centred grid over the chart (the poles, where v is undefined,
-  // are left out). Points the chart cannot lift (outside a mesh's parameterised region) are skipped.
+  if (source == CandidateSource::surface_spread) {
+    candidates = surface_spread_samples(o, 1152);  // as many as the latitude/longitude grid
+    return;
+  }
   const int nu = 24, nv = domain.v_periodic ? 48 : 24;
-  grid.reserve(static_cast<std::size_t>(nu * nv));
+  // A cell-centred grid over the chart (the poles, where v is undefined, are left out).
+  // Points the chart cannot lift (outside a mesh's parameterised region) are skipped.
+  candidates.reserve(static_cast<std::size_t>(nu * nv));
   for (int a = 0; a < nu; ++a)
     for (int c = 0; c < nv; ++c) {
       const Vec2 uv(domain.u_min + (a + 0.5) / nu * (domain.u_max - domain.u_min),
                     domain.v_min + (c + 0.5) / nv * (domain.v_max - domain.v_min));
       try {
-        grid.push_back(surface(uv));
+        candidates.push_back(surface(uv));
       } catch (const Error&) {
       }
     }
@@ -90,10 +164,10 @@ int PlannerContext::chart_samples(double delta) const {
 
 bool ik_step(const Finger& finger, const Vec3& target, const JointVec& q_prev, double margin, JointVec& q_out,
              double& margin_out, double max_jump) {
-  const IkBranches b = ik_branches(finger, target, q_prev[0]);
-  const int k = select_branch(b, q_prev);
-  if (k < 0) return false;
-  const IkSolution& s = b.solutions[static_cast<std::size_t>(k)];
+  // = select_branch(ik_branches(...)), without building the branches it would discard.
+  const std::optional<IkSolution> best = closest_branch(finger, target, q_prev);
+  if (!best) return false;
+  const IkSolution& s = *best;
   if (s.margin < margin) return false;
   if ((s.q - q_prev).cwiseAbs().maxCoeff() > max_jump) return false;
   q_out = s.q;

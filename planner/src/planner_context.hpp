@@ -6,6 +6,7 @@
 #include <mutex>
 #include <vector>
 
+#include "strata/geometry/error.hpp"
 #include "strata/geometry/object.hpp"
 #include "strata/kinematics/hand.hpp"
 #include "strata/kinematics/ik.hpp"
@@ -34,12 +35,43 @@ inline constexpr double kLengthResolution = 0.05;
 /// Flows smaller than this are rounding noise of the decomposition (e.g. phi_x of a rotation
 /// about z): dropped, which changes the final pose by less than 1e-13.
 inline constexpr double kNegligibleFlow = 1e-13;
+/// Peak speed (length units per second) of a free fingertip moving over the chart: a chart
+/// flow lasts at least as long as this needs at the leg's sampled stretch |d tip| / |d(u, v)|.
+/// Above every free fingertip speed of the paper's egg (peak 3.33 at the default chart speed),
+/// so it only slows chart flows where a chart squeezes much surface into little (u, v).
+inline constexpr double kMaxFreeTipSpeed = 4.0;
 /// Largest joint change (rad) between two planning samples: more means the IK switched branch.
 inline constexpr double kMaxJointJump = 0.5;
 
+/// Thrown when the candidates of one CandidateSource cannot start or finish the plan (no
+/// initial grasp, a finger that touches none of them, the motion stuck): another source may.
+struct CandidateFailure : Error {
+  using Error::Error;
+};
+
+/// Where the candidate contacts of steps 1 and 6 come from (docs/planner.md, "Candidates").
+enum class CandidateSource {
+  chart_grid,      ///< a cell-centred grid over the (u, v) domain
+  surface_spread,  ///< points spread evenly over the surface itself, turned into (u, v) by projection
+};
+
+/// The source tried first: the chart grid on latitude/longitude charts (analytic surfaces,
+/// radial mesh charts: their cells have comparable surface areas), surface spread on every
+/// other chart (disk parameterisations squeeze most of a closed mesh into a small part of [0, 1]^2).
+CandidateSource preferred_candidates(const ChartDomain& domain);
+
+/// The other source (the planner's fallback when the first one cannot plan the task).
+CandidateSource other_candidates(CandidateSource source);
+
+/// Candidate contacts spread evenly over the surface of `object`: closest-mode projections of
+/// points on concentric Fibonacci spheres about the bounds' centre, thinned by farthest-point
+/// sampling (in space) to at most `count`, each lifted back from its (u, v) (smooth mode).
+/// Deterministic. Requires a chart.
+std::vector<SurfaceSample> surface_spread_samples(const Object& object, int count);
+
 class PlannerContext {
  public:
-  PlannerContext(const Object& object, const Hand& hand, const PlanRequest& request);
+  PlannerContext(const Object& object, const Hand& hand, const PlanRequest& request, CandidateSource source);
 
   const Object& object;
   const Hand& hand;
@@ -48,7 +80,8 @@ class PlannerContext {
   ChartDomain domain;
   double torque_scale = 1;  ///< half the largest bounding-box edge
   double chart_span = 1;    ///< max(u span, v span): the chart's unit for sampling
-  std::vector<SurfaceSample> grid;  ///< candidate contacts over the chart
+  CandidateSource candidate_source = CandidateSource::chart_grid;
+  std::vector<SurfaceSample> candidates;  ///< candidate contacts (steps 1 and 6), see CandidateSource
   /// Relocation policy: prefer new contacts after which every grasp with one finger away is
   /// still force closure (4-edge screen), so that every finger stays relocatable.
   bool keep_relocatable = false;

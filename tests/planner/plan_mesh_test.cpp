@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "plan_checks.hpp"
 #include "planner_fixture.hpp"
 #include "strata/geometry/analytic_surfaces.hpp"
 #include "strata/geometry/mesh_object.hpp"
@@ -70,48 +71,10 @@ TEST(PlanMesh, EllipsoidMeshFullTurn) {
   // keep-relocatable retry (docs/planner.md); every invariant is checked here independently.
   const FittedMeshTask t = fitted_mesh_task("ellipsoid.off", 2 * std::numbers::pi);
   const Plan& p = t.plan;
-  const Hand& hand = strata::test::test_hand();
   EXPECT_GE(p.summary.relocations, 2);
-  const Mat3 goal = Eigen::AngleAxisd(t.request.angle, Vec3(1, 1, 1).normalized()).toRotationMatrix();
-  EXPECT_LT(rotation_distance(p.final_rotation, goal), 1e-9);
   EXPECT_LT(p.final_state.head<3>().norm(), 1e-9);
-  // One input per segment, the object moves only with every finger on it, >= 3 contacts.
-  for (const Segment& s : p.segments) {
-    EXPECT_GE(s.contacts.size(), 3u);
-    if (s.coordinate < 6) EXPECT_EQ(s.contacts.size(), 4u);
-  }
-  // Force closure whenever a finger is away (the request's 8-edge cone, recomputed).
-  for (const Segment& s : p.segments) {
-    if (s.contacts.size() == 4u) continue;
-    std::vector<Vec2> uv;
-    for (int c : s.contacts) uv.emplace_back(s.x0[finger_coordinate(c, 0)], s.x0[finger_coordinate(c, 1)]);
-    EXPECT_GE(grasp_epsilon(*t.object, uv, t.request), t.request.min_epsilon * (1 - 1e-9));
-  }
   EXPECT_GE(p.summary.min_epsilon, t.request.min_epsilon);
-  // Realisation: FK of the joints gives the tip back, joints inside the limits, continuous,
-  // contact tips on the surface (closest-mode distance ~ 0), free tips at the state's height.
-  const Trajectory& tr = t.trajectory;
-  EXPECT_GE(tr.min_contacts, 3);
-  EXPECT_LT(tr.max_fk_error, 1e-9);
-  EXPECT_GT(tr.min_joint_margin, 0);
-  double fk = 0, on_surface = 0, height = 0;
-  for (std::size_t k = 0; k < tr.samples.size(); k += 7) {
-    const TrajectorySample& s = tr.samples[k];
-    for (std::size_t i = 0; i < s.fingers.size(); ++i) {
-      const FingerSample& f = s.fingers[i];
-      EXPECT_TRUE(within_limits(hand.fingers[i], f.q));
-      const Vec3 tip = fingertip(hand.fingers[i], f.q);
-      fk = std::max(fk, (tip - f.tip).norm());
-      const Projection pr = t.object->project(s.R.transpose() * (tip - s.p), ProjectionMode::smooth);
-      if (f.contact)
-        on_surface = std::max(on_surface, std::abs(t.object->project(s.R.transpose() * (tip - s.p)).coords.z));
-      else
-        height = std::max(height, std::abs(pr.coords.z - f.z));
-    }
-  }
-  EXPECT_LT(fk, 1e-9);
-  EXPECT_LT(on_surface, 1e-9);
-  EXPECT_LT(height, 1e-9);
+  strata::test::check_plan_invariants(p, t.trajectory, *t.object, strata::test::test_hand(), t.request);
   std::printf("ellipsoid.off 360 deg: %d relocations, %zu segments, eps_min %.4g, margin_min %.4g rad\n",
               p.summary.relocations, p.segments.size(), p.summary.min_epsilon, p.summary.min_joint_margin);
 }

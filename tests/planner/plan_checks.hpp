@@ -1,0 +1,114 @@
+#pragma once
+// Shared by the planner tests: the plan's invariants, recomputed independently from the plan's
+// segments and the realised samples (not from the planner's own summary).
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+#include "strata/fictitious/fictitious_system.hpp"
+#include "strata/geometry/object.hpp"
+#include "strata/kinematics/finger.hpp"
+#include "strata/kinematics/hand.hpp"
+#include "strata/planner/palm_flows.hpp"
+#include "strata/planner/planner.hpp"
+#include "strata/planner/trajectory.hpp"
+
+namespace strata::test {
+
+/// What check_plan_invariants measured (for the tests' printed numbers).
+struct InvariantMeasures {
+  double final_rotation_error = 0;  ///< rad, of the product of the segments' rotations
+  double final_position_error = 0;
+  double min_hold_epsilon = 0;      ///< min over segments with a finger away (request's cone)
+  double fk = 0, on_surface = 0, height = 0;
+  double min_joint_margin = 0;      ///< over the checked samples (rad)
+};
+
+/// Checks every invariant of docs/planner.md on plan p (goal: request's axis, angle, translation)
+/// realised as tr, with gtest expectations; samples are checked every `stride`.
+inline InvariantMeasures check_plan_invariants(const Plan& p, const Trajectory& tr, const Object& object,
+                                               const Hand& hand, const PlanRequest& request, std::size_t stride = 7) {
+  InvariantMeasures m;
+  const int n = hand.size();
+  // Exact final pose: the ordered product of the flows' rotations (palm-frame ω: left
+  // multiplication), and the sum of the translations, against the goal.
+  Mat3 R = Mat3::Identity();
+  Vec3 pos = Vec3::Zero();
+  for (const Segment& s : p.segments) {
+    if (s.coordinate < 3) pos[s.coordinate] += s.delta;
+    if (s.coordinate >= 3 && s.coordinate < 6) R = axis_rotation(s.coordinate - 3, s.delta) * R;
+  }
+  const Mat3 goal = Eigen::AngleAxisd(request.angle, request.axis.normalized()).toRotationMatrix();
+  m.final_rotation_error = rotation_distance(R, goal);
+  m.final_position_error = (pos - request.translation).norm();
+  EXPECT_LT(m.final_rotation_error, 1e-9);
+  EXPECT_LT(m.final_position_error, 1e-9);
+  EXPECT_LT(rotation_distance(p.final_rotation, goal), 1e-9);
+  // One input per segment, continuous state, >= 3 contacts, the object moves only with every
+  // finger on it, a free finger's coordinates move only while it is free.
+  m.min_hold_epsilon = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < p.segments.size(); ++k) {
+    const Segment& s = p.segments[k];
+    EXPECT_GE(s.contacts.size(), 3u);
+    EXPECT_NE(s.delta, 0);
+    if (s.coordinate < 6) {
+      EXPECT_EQ(static_cast<int>(s.contacts.size()), n) << "object flow " << k << " with a finger away";
+    } else {
+      const int finger = (s.coordinate - 6) / 3;
+      EXPECT_EQ(std::find(s.contacts.begin(), s.contacts.end(), finger), s.contacts.end())
+          << "segment " << k << " moves finger " << finger + 1 << " while it is in contact";
+    }
+    if (k + 1 < p.segments.size()) {
+      Eigen::VectorXd x = s.x0;
+      x[s.coordinate] += s.delta;
+      EXPECT_LT((x - p.segments[k + 1].x0).lpNorm<Eigen::Infinity>(), 1e-12) << "state jumps after segment " << k;
+      EXPECT_NEAR(s.t1, p.segments[k + 1].t0, 1e-12);
+    }
+    // Force closure whenever a finger is away (the request's cone, recomputed).
+    if (static_cast<int>(s.contacts.size()) == n) continue;
+    std::vector<Vec2> uv;
+    for (int c : s.contacts) uv.emplace_back(s.x0[finger_coordinate(c, 0)], s.x0[finger_coordinate(c, 1)]);
+    const double e = grasp_epsilon(object, uv, request);
+    m.min_hold_epsilon = std::min(m.min_hold_epsilon, e);
+    EXPECT_GE(e, request.min_epsilon * (1 - 1e-9)) << "segment " << k;
+  }
+  // Realisation: FK of the joints gives the tip back, joints inside the limits, contact tips on
+  // the surface (closest-mode distance ~ 0) at a fixed (u, v), free tips at the state's height.
+  EXPECT_GE(tr.min_contacts, 3);
+  EXPECT_LT(tr.max_fk_error, 1e-9);
+  EXPECT_GT(tr.min_joint_margin, 0);
+  m.min_joint_margin = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < tr.samples.size(); k += stride) {
+    const TrajectorySample& s = tr.samples[k];
+    int contacts = 0;
+    for (std::size_t i = 0; i < s.fingers.size(); ++i) {
+      const FingerSample& f = s.fingers[i];
+      EXPECT_TRUE(within_limits(hand.fingers[i], f.q));
+      m.min_joint_margin = std::min(m.min_joint_margin, joint_margin(hand.fingers[i], f.q));
+      const Vec3 tip = fingertip(hand.fingers[i], f.q);
+      m.fk = std::max(m.fk, (tip - f.tip).norm());
+      const Vec3 local = s.R.transpose() * (tip - s.p);
+      if (f.contact) {
+        ++contacts;
+        m.on_surface = std::max(m.on_surface, std::abs(object.project(local).coords.z));
+        // No sliding: the material point (u, v) it touches is the one the next sample touches.
+        if (k + 1 < tr.samples.size() && tr.samples[k + 1].fingers[i].contact) {
+          EXPECT_EQ(f.u, tr.samples[k + 1].fingers[i].u);
+          EXPECT_EQ(f.v, tr.samples[k + 1].fingers[i].v);
+        }
+      } else {
+        m.height = std::max(m.height, std::abs(object.project(local, ProjectionMode::smooth).coords.z - f.z));
+      }
+    }
+    EXPECT_GE(contacts, 3);
+  }
+  EXPECT_LT(m.fk, 1e-9);
+  EXPECT_LT(m.on_surface, 1e-9);
+  EXPECT_LT(m.height, 1e-9);
+  return m;
+}
+
+}  // namespace strata::test

@@ -1,0 +1,151 @@
+// The planner on real meshes whose chart is a disk parameterisation (CGAL mean-value map of the
+// seam-cut mesh, docs/mesh-charts.md): `strata plan --object cow.off --angle 90` used to fail
+// with "no initial grasp found". Cause: the chart's cell-centred (u, v) grid put its candidate
+// contacts on a small part of the surface (the map squeezes most of a closed mesh into little
+// of [0, 1]^2), and the initial-grasp ascent saw epsilon 0 everywhere. Now the candidates are
+// spread over the surface itself and the graded search finds the grasp (docs/planner.md).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <random>
+
+#include "../../planner/src/planner_context.hpp"
+#include "plan_checks.hpp"
+#include "planner_fixture.hpp"
+#include "strata/geometry/mesh.hpp"
+#include "strata/geometry/mesh_object.hpp"
+#include "strata/planner/object_scaling.hpp"
+
+using namespace strata;
+
+namespace {
+
+// The CLI's set-up for a mesh file (app/plan_command.cpp): fitted to the egg's size, lift
+// height min(0.2, a tenth of the smooth shell).
+struct MeshTask {
+  std::unique_ptr<Object> object;
+  PlanRequest request;
+  Plan plan;
+  Trajectory trajectory;
+};
+
+const MeshTask& mesh_task(const std::string& file, double angle_deg) {
+  static std::map<std::string, std::unique_ptr<MeshTask>> cache;
+  auto& slot = cache[file + "@" + std::to_string(angle_deg)];
+  if (!slot) {
+    auto t = std::make_unique<MeshTask>();
+    t->object = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/" + file));
+    t->request.angle = angle_deg * std::numbers::pi / 180;
+    t->request.lift_height = std::min(0.2, 0.1 * t->object->reach(ProjectionMode::smooth).outside);
+    t->plan = plan_manipulation(*t->object, strata::test::test_hand(), t->request);
+    t->trajectory = realise(t->plan, *t->object, strata::test::test_hand(), 0.002);
+    slot = std::move(t);
+  }
+  return *slot;
+}
+
+void expect_planned(const std::string& file, double angle_deg) {
+  const MeshTask& t = mesh_task(file, angle_deg);
+  ASSERT_NE(t.object->name().find("chart parameterization"), std::string::npos) << t.object->name();
+  const Plan& p = t.plan;
+  if (file != "fandisk.off") EXPECT_GE(p.summary.relocations, 1);
+  const auto m = strata::test::check_plan_invariants(p, t.trajectory, *t.object, strata::test::test_hand(), t.request, 3);
+  // Free fingertips move continuously and not faster than the planner's cap (kMaxFreeTipSpeed
+  // at the peak of each chart flow), even where the chart squeezes the surface: measured
+  // between consecutive realised samples, with 5 % for the sampled stretch.
+  int chart_flows = 0;
+  for (const Segment& s : p.segments) chart_flows += s.coordinate >= 6 && (s.coordinate - 6) % 3 != 2;
+  double tip_speed = 0;
+  for (std::size_t k = 0; k + 1 < t.trajectory.samples.size(); ++k) {
+    const TrajectorySample& a = t.trajectory.samples[k];
+    const TrajectorySample& b = t.trajectory.samples[k + 1];
+    if (b.t <= a.t) continue;
+    for (std::size_t i = 0; i < a.fingers.size(); ++i)
+      if (!a.fingers[i].contact && !b.fingers[i].contact)
+        tip_speed = std::max(tip_speed, (b.fingers[i].tip - a.fingers[i].tip).norm() / (b.t - a.t));
+  }
+  EXPECT_LT(tip_speed, 1.05 * detail::kMaxFreeTipSpeed);
+  std::printf("%s %.0f deg: %d relocations, %zu segments, duration %.2f s, eps_min %.4g (recomputed %.4g), "
+              "margin_min %.4g rad, final error %.2g rad, max free tip speed %.2f, planning %.0f ms, %d chart flows\n",
+              file.c_str(), angle_deg, p.summary.relocations, p.segments.size(), p.summary.duration,
+              p.summary.min_epsilon, m.min_hold_epsilon, p.summary.min_joint_margin, m.final_rotation_error, tip_speed,
+              1e3 * p.summary.planning_time, chart_flows);
+}
+
+}  // namespace
+
+TEST(PlanParameterisedMesh, CowQuarterTurn) { expect_planned("cow.off", 90); }
+
+TEST(PlanParameterisedMesh, CowHalfTurn) { expect_planned("cow.off", 180); }
+
+TEST(PlanParameterisedMesh, FandiskQuarterTurn) { expect_planned("fandisk.off", 90); }
+
+// 75k triangles (its chart takes ~3 s to build); its relocations need the staircase paths.
+TEST(PlanParameterisedMesh, BunnyHalfTurn) { expect_planned("bunny00.off", 180); }
+
+TEST(PlanParameterisedMesh, SurfaceSpreadCandidatesCoverTheSurface) {
+  // The evidence for the cause, measured: on cow.off the chart grid leaves much of the surface
+  // without a candidate nearby, the surface-spread candidates do not. Reference: 4000 seeded
+  // area-weighted random points of the mesh's own triangles (fitted as fit_to_egg does); for
+  // each, the distance to the nearest candidate.
+  const std::string file = std::string(STRATA_MESH_DIR) + "/cow.off";
+  const MeshObject raw(file);
+  const double scale = egg_fit_scale(raw);
+  const Vec3 centre = raw.bounds().center();
+  const auto cow = fit_to_egg(make_object(file));
+  PlanRequest r;
+  const detail::PlannerContext grid(*cow, strata::test::test_hand(), r, detail::CandidateSource::chart_grid);
+  const detail::PlannerContext spread(*cow, strata::test::test_hand(), r, detail::CandidateSource::surface_spread);
+  ASSERT_EQ(detail::preferred_candidates(cow->domain()), detail::CandidateSource::surface_spread);
+  const TriangleMesh& mesh = raw.mesh();
+  std::vector<double> cumulative;
+  double area = 0;
+  for (const auto& f : mesh.faces) {
+    const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
+    area += 0.5 * (b - a).cross(c - a).norm();
+    cumulative.push_back(area);
+  }
+  std::mt19937 rng(20261214);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<Vec3> pts;
+  for (int k = 0; k < 4000; ++k) {
+    const std::size_t f = static_cast<std::size_t>(
+        std::lower_bound(cumulative.begin(), cumulative.end(), unit(rng) * area) - cumulative.begin());
+    double s = unit(rng), t = unit(rng);
+    if (s + t > 1) s = 1 - s, t = 1 - t;
+    const auto& tri = mesh.faces[std::min(f, mesh.faces.size() - 1)];
+    const Vec3 x = mesh.vertices[tri[0]] + s * (mesh.vertices[tri[1]] - mesh.vertices[tri[0]]) +
+                   t * (mesh.vertices[tri[2]] - mesh.vertices[tri[0]]);
+    pts.push_back(scale * (x - centre));
+  }
+  auto gaps = [&](const std::vector<detail::SurfaceSample>& cands) {
+    std::vector<double> d;
+    for (const Vec3& x : pts) {
+      double best = INFINITY;
+      for (const auto& c : cands) best = std::min(best, (c.point - x).norm());
+      d.push_back(best);
+    }
+    std::sort(d.begin(), d.end());
+    return std::make_pair(d.back(), d[d.size() * 95 / 100]);  // worst and 95th percentile
+  };
+  const auto [grid_worst, grid_p95] = gaps(grid.candidates);
+  const auto [spread_worst, spread_p95] = gaps(spread.candidates);
+  std::printf("cow.off (surface area %.2f) candidates to 4000 area-weighted points: chart grid %zu, worst %.3f, "
+              "95%% %.3f; surface spread %zu, worst %.3f, 95%% %.3f\n",
+              area * scale * scale, grid.candidates.size(), grid_worst, grid_p95, spread.candidates.size(),
+              spread_worst, spread_p95);
+  EXPECT_LT(spread_p95, 0.5 * grid_p95);
+  EXPECT_LT(spread_worst, grid_worst);
+  // Every surface-spread candidate lies on the surface, at its own (u, v).
+  for (const auto& s : spread.candidates) {
+    const Projection pr = cow->project(s.point);
+    EXPECT_LT(std::abs(pr.coords.z), 1e-9);
+    const Lifted l = cow->lift({s.uv.x(), s.uv.y(), 0}, ProjectionMode::smooth);
+    EXPECT_LT((l.point - s.point).norm(), 1e-12);
+  }
+  // The latitude/longitude grid stays the first choice on the egg (its plan is unchanged).
+  EXPECT_EQ(detail::preferred_candidates(make_object("egg")->domain()), detail::CandidateSource::chart_grid);
+}
