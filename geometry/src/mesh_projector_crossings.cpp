@@ -29,22 +29,12 @@ void MeshProjector::Impl::build_crossing_references() {
     if (side_label[g] == kNoLabel) continue;
     const auto& fv = faces[g];
     if (vertex_labelled[fv[0]] && vertex_labelled[fv[1]] && vertex_labelled[fv[2]]) continue;  // not near a cut
-    // The label is w just outside g; r must be there: closer to g's centroid than to any other face.
-    const auto& t = tri[g];
-    const Vec3 c = (t[0] + t[1] + t[2]) / 3.0;
-    for (double h = 1e-6 * diag; h > 1e-12 * diag; h *= 1e-2) {
-      const Vec3 r = c + h * face_normal[g];
-      const detail::Candidate own = evaluate(r, static_cast<int>(g));
-      thread_local std::vector<detail::Candidate> near;
-      near.clear();
-      search(r, std::sqrt(own.d2), near);
-      bool alone = true;
-      for (const auto& k : near) alone = alone && (k.face == static_cast<int>(g) || k.d2 > own.d2);
-      if (alone) {
-        crossing_reference[g] = r;
+    // The label is w just outside g, so r must be there.
+    for (double h = 1e-6 * diag; h > 1e-12 * diag; h *= 1e-2)
+      if (const auto r = point_just_outside(static_cast<int>(g), h)) {
+        crossing_reference[g] = *r;
         break;
       }
-    }
   }
 }
 

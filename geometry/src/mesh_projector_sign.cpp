@@ -186,18 +186,10 @@ void MeshProjector::Impl::build_side_labels() {
       }
     // w just outside the seed's centroid, at a height where the seed is still the closest face.
     int label = kNoLabel;
-    const auto& t = tri[seed];
-    const Vec3 c = (t[0] + t[1] + t[2]) / 3.0;
     for (double h = 1e-6 * diag; h > 1e-12 * diag && label == kNoLabel; h *= 1e-2) {
-      const Vec3 q = c + h * face_normal[seed];
-      const detail::Candidate own = evaluate(q, static_cast<int>(seed));
-      thread_local std::vector<detail::Candidate> near;
-      near.clear();
-      search(q, std::sqrt(own.d2), near);
-      bool alone = true;
-      for (const auto& k : near) alone = alone && (k.face == static_cast<int>(seed) || k.d2 > own.d2);
-      if (!alone) continue;
-      const double w = winding_number(q);
+      const auto q = point_just_outside(static_cast<int>(seed), h);
+      if (!q) continue;
+      const double w = winding_number(*q);
       if (std::abs(w - std::round(w)) < 0.25) label = static_cast<int>(std::lround(w));
     }
     for (int f : patch) side_label[f] = label;
@@ -206,6 +198,18 @@ void MeshProjector::Impl::build_side_labels() {
   for (std::size_t f = 0; f < nf; ++f)
     if (side_label[f] == kNoLabel)
       for (int v : faces[f]) vertex_labelled[v] = 0;
+}
+
+std::optional<Vec3> MeshProjector::Impl::point_just_outside(int f, double h) const {
+  const auto& t = tri[f];
+  const Vec3 q = (t[0] + t[1] + t[2]) / 3.0 + h * face_normal[f];
+  const detail::Candidate own = evaluate(q, f);
+  thread_local std::vector<detail::Candidate> near;
+  near.clear();
+  search(q, std::sqrt(own.d2), near);
+  for (const auto& k : near)
+    if (k.face != f && k.d2 <= own.d2) return std::nullopt;
+  return q;
 }
 
 bool MeshProjector::Impl::inside_by_winding(const Vec3& p, const detail::Candidate& c, const Vec3& pseudo) const {

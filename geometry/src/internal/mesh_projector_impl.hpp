@@ -94,6 +94,8 @@ struct MeshProjector::Impl {
   void build_sign();
   void build_side_labels();
   void build_crossing_references();
+  /// Centroid of face f + h * its normal, if f is strictly the closest face there (else nullopt).
+  std::optional<Vec3> point_just_outside(int f, double h) const;
   /// w(p) for a closed mesh by exact crossings from a labelled face next to the foot face;
   /// nullopt if there is none or the segment is degenerate.
   std::optional<int> winding_by_crossings(const Vec3& p, int foot_face) const;
