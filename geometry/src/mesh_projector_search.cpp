@@ -1,7 +1,7 @@
 // The search of MeshProjector: every face that could be closer than an upper bound is found
-// in the distance tree (Embree-built hierarchy with oriented boxes fitted in double, see
-// internal/distance_tree.hpp) and evaluated exactly in double; only the pruning bounds are
-// float, with their rounding error subtracted.
+// in the distance tree (Embree-built hierarchy of oriented boxes, see internal/distance_tree.hpp)
+// and evaluated exactly in double; only the pruning bounds are float, with their rounding error
+// subtracted.
 #include <tbb/parallel_for.h>
 
 #include <cmath>
