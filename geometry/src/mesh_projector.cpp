@@ -33,7 +33,6 @@ MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()
     for (int v : f) m.box.lo = m.box.lo.cwiseMin(m.mesh.vertices[v]), m.box.hi = m.box.hi.cwiseMax(m.mesh.vertices[v]);
   m.diag = m.box.diagonal();
   m.tie_tol = 1e-13 * m.diag;
-  m.origin = m.box.center();
   const std::size_t nf = m.mesh.faces.size();
   {
     // The distance tree (built by Embree on the input order) fixes the internal face order.
@@ -44,7 +43,7 @@ MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()
     RTCDevice device = rtcNewDevice(nullptr);
     if (!device) throw Error("Embree: could not create a device (rtcNewDevice failed)");
     try {
-      m.tree = detail::build_distance_tree(input, device, 1e-12 * scale, m.origin);
+      m.tree = detail::build_distance_tree(input, device, 1e-12 * scale, m.box.center());
     } catch (...) {
       rtcReleaseDevice(device);
       throw;

@@ -51,7 +51,7 @@ std::optional<int> MeshProjector::Impl::winding_by_crossings(const Vec3& p, int 
   const Point P = point(p), R = point(r);
   // Candidate faces: every face within |r - p| / 2 of the midpoint (the segment's ball).
   const Vec3 mid = 0.5 * (p + r);
-  const double radius = 0.5 * (r - p).norm() * (1 + 1e-9) + 1e-13 * ((mid - origin).norm() + diag);
+  const double radius = 0.5 * (r - p).norm() * (1 + 1e-9) + 1e-13 * ((mid - tree.origin).norm() + diag);
   const Vec3 rel = mid - tree.origin;
   const float q[3] = {static_cast<float>(rel.x()), static_cast<float>(rel.y()), static_cast<float>(rel.z())};
   const float q_scale = std::abs(q[0]) + std::abs(q[1]) + std::abs(q[2]);

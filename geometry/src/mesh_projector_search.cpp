@@ -32,7 +32,7 @@ void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detai
   std::array<Entry, 256> stack;  // <= 3 pending siblings per level, depth <= 48
   int top = 0;
   double best = radius;
-  const double slack = 1e-13 * ((p - origin).norm() + radius + diag);
+  const double slack = 1e-13 * ((p - tree.origin).norm() + radius + diag);
   auto reach = [&] { return best + tie_tol + slack; };
   const Vec3 rel = p - tree.origin;
   const float q[3] = {static_cast<float>(rel.x()), static_cast<float>(rel.y()), static_cast<float>(rel.z())};

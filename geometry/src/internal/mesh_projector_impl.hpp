@@ -70,8 +70,7 @@ struct MeshProjector::Impl {
     return side_label[f] != kNoLabel && side_label[edge_face[f][k]] != kNoLabel;
   }
 
-  detail::DistanceTree tree;  ///< over internal face indices (node ranges index faces / tri)
-  Vec3 origin = Vec3::Zero();  ///< box centre: scale of the rounding allowance
+  detail::DistanceTree tree;  ///< over internal face indices (leaf ranges index faces / tri); its origin is the box centre
 
   // Sparse grid of nearest faces for the initial radius.
   Vec3 grid_lo = Vec3::Zero(), grid_cell = Vec3::Ones();
