@@ -1,7 +1,7 @@
 // build_distance_tree: Embree's SAH builder (rtcBuildBVH, user node layout) makes the
-// hierarchy; it is then flattened with sibling nodes adjacent (one cache line fetch per
-// visit tests both) and every node gets the smaller-volume of two boxes: one along the
-// principal axes of its vertices, one axis-aligned; stored in float, rounded outward.
+// hierarchy; it is then flattened, every binary node gets a frame (its principal axes or the
+// world's, the smaller box), and it is collapsed to 4-wide nodes whose four child boxes share the
+// one of those frames that boxes them tightest; boxes are stored in float, rounded outward.
 #include <embree3/rtcore.h>
 #include <tbb/parallel_for.h>
 
@@ -104,15 +104,22 @@ float round_up(double x) {
   return f;
 }
 
+// Vertices of the node's faces [begin, end) in tree order, relative to the origin.
+std::vector<Vec3> node_points(const BinaryNode& node, const std::vector<std::array<Vec3, 3>>& tri,
+                              const std::vector<int>& order, const Vec3& origin) {
+  std::vector<Vec3> pts;
+  pts.reserve(3 * (node.end - node.begin));
+  for (int i = node.begin; i < node.end; ++i)
+    for (const auto& v : tri[order[i]]) pts.push_back(v - origin);
+  return pts;
+}
+
 // The node's box: the smaller of a principal-axes box and an axis-aligned one, then stored in
 // float. The float axes and centre are taken as exact values and the extents recomputed
 // against them in double, so the float box contains every vertex (up to `pad`).
 Box fit_node(const BinaryNode& node, const std::vector<std::array<Vec3, 3>>& tri,
                     const std::vector<int>& order, double pad, const Vec3& origin) {
-  std::vector<Vec3> pts;
-  pts.reserve(3 * (node.end - node.begin));
-  for (int i = node.begin; i < node.end; ++i)
-    for (const auto& v : tri[order[i]]) pts.push_back(v - origin);
+  const std::vector<Vec3> pts = node_points(node, tri, order, origin);
   Vec3 mean = Vec3::Zero();
   for (const auto& v : pts) mean += v;
   mean /= static_cast<double>(pts.size());
@@ -142,16 +149,73 @@ Box fit_node(const BinaryNode& node, const std::vector<std::array<Vec3, 3>>& tri
   return out;
 }
 
-void set_lane(WideNode& node, int k, const Box& box, int child) {
-  node.cx[k] = box.center[0], node.cy[k] = box.center[1], node.cz[k] = box.center[2];
-  node.hx[k] = box.half[0], node.hy[k] = box.half[1], node.hz[k] = box.half[2];
-  for (int r = 0; r < 9; ++r) node.a[r][k] = box.axes[r];
-  node.child[k] = child;
+// What fitting boxes needs besides the hierarchy.
+struct Fitting {
+  const std::vector<std::array<Vec3, 3>>& tri;
+  const std::vector<int>& order;
+  double pad;
+  Vec3 origin;
+  std::vector<Vec3> points(const BinaryNode& node) const { return node_points(node, tri, order, origin); }
+};
+
+// Fills lanes [0, count) of `node` with the boxes of the point sets in the frame `axes` (float
+// values, taken as exact: centres rounded to float, extents computed against them in double and
+// rounded up) and returns the sum of their volumes, which ranks candidate frames.
+double fill_lanes(WideNode& node, const float axes[9], const std::vector<std::vector<Vec3>>& lanes, double pad) {
+  Eigen::Matrix3d a;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) a(r, c) = axes[3 * r + c];
+  double volume = 0;
+  for (std::size_t k = 0; k < lanes.size(); ++k) {
+    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const auto& v : lanes[k]) {
+      const Vec3 y = a * v;
+      lo = lo.cwiseMin(y), hi = hi.cwiseMax(y);
+    }
+    const Vec3 mid = 0.5 * (lo + hi);
+    const float c[3] = {static_cast<float>(mid.x()), static_cast<float>(mid.y()), static_cast<float>(mid.z())};
+    double reach[3] = {0, 0, 0};
+    for (const auto& v : lanes[k]) {
+      const Vec3 y = a * v;
+      for (int r = 0; r < 3; ++r) reach[r] = std::max(reach[r], std::abs(y[r] - c[r]));
+    }
+    float h[3];
+    for (int r = 0; r < 3; ++r) h[r] = round_up(reach[r] * (1 + 1e-12) + pad);
+    node.cx[k] = c[0], node.cy[k] = c[1], node.cz[k] = c[2];
+    node.hx[k] = h[0], node.hy[k] = h[1], node.hz[k] = h[2];
+    volume += double(h[0]) * h[1] * h[2];
+  }
+  for (int r = 0; r < 9; ++r) node.a[r] = axes[r];
+  for (std::size_t k = lanes.size(); k < 4; ++k) {  // unused lanes repeat the first box
+    node.cx[k] = node.cx[0], node.cy[k] = node.cy[0], node.cz[k] = node.cz[0];
+    node.hx[k] = node.hx[0], node.hy[k] = node.hy[0], node.hz[k] = node.hz[0];
+  }
+  return volume;
+}
+
+// The node's shared frame: of the world axes, the frame fitted to the whole node and the frames
+// fitted to each child, the one whose child boxes have the least total volume.
+void fit_wide_node(WideNode& node, const std::vector<int>& kids, int parent, const BinaryTree& bin,
+                   const std::vector<Box>& boxes, const Fitting& fitting) {
+  std::vector<std::vector<Vec3>> lanes;
+  for (int kid : kids) lanes.push_back(fitting.points(bin.nodes[kid]));
+  std::vector<const float*> frames{boxes[parent].axes};
+  for (int kid : kids) frames.push_back(boxes[kid].axes);
+  static constexpr float kWorld[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  frames.push_back(kWorld);
+  const float* best = kWorld;
+  double best_volume = std::numeric_limits<double>::infinity();
+  for (const float* f : frames) {
+    const double v = fill_lanes(node, f, lanes, fitting.pad);
+    if (v < best_volume) best_volume = v, best = f;
+  }
+  fill_lanes(node, best, lanes, fitting.pad);
 }
 
 // Collapses the binary subtree at b into wide node `w`: the children are the binary node's
 // descendants obtained by repeatedly opening the inner child with the largest box, up to four.
-void collapse(const BinaryTree& bin, const std::vector<Box>& boxes, int b, int w, DistanceTree& out) {
+void collapse(const BinaryTree& bin, const std::vector<Box>& boxes, int b, int w, DistanceTree& out,
+              const Fitting& fitting) {
   std::vector<int> kids{bin.nodes[b].child, bin.nodes[b].child + 1};
   while (kids.size() < 4) {
     int open = -1;
@@ -167,19 +231,20 @@ void collapse(const BinaryTree& bin, const std::vector<Box>& boxes, int b, int w
   }
   WideNode node;
   node.count = static_cast<int>(kids.size());
-  for (int k = 0; k < 4; ++k) set_lane(node, k, boxes[kids[std::min<std::size_t>(k, kids.size() - 1)]], -1);  // unused lanes repeat a box
+  fit_wide_node(node, kids, b, bin, boxes, fitting);
   std::vector<std::pair<int, int>> inner;  // (lane, binary node) still to collapse
   for (int k = 0; k < node.count; ++k) {
     const auto& bn = bin.nodes[kids[k]];
     if (bn.child < 0) node.child[k] = ~(bn.begin << 3 | (bn.end - bn.begin));
     else inner.emplace_back(k, kids[k]);
   }
+  for (int k = node.count; k < 4; ++k) node.child[k] = -1;  // unused
   for (const auto& [k, c] : inner) {
     node.child[k] = static_cast<int>(out.nodes.size());
     out.nodes.emplace_back();
   }
   out.nodes[w] = node;
-  for (const auto& [k, c] : inner) collapse(bin, boxes, c, out.nodes[w].child[k], out);
+  for (const auto& [k, c] : inner) collapse(bin, boxes, c, out.nodes[w].child[k], out, fitting);
 }
 
 // The leaf's face bounds, fitted (in double) against the stored float centroid and normal.
@@ -202,6 +267,17 @@ LeafBlock make_leaf(const std::vector<std::array<Vec3, 3>>& tri, const std::vect
     }
     b.t[k] = round_up(t_max * (1 + 1e-12) + pad);
     b.r[k] = round_up(r_max * (1 + 1e-12) + pad);
+    for (int e = 0; e < 3; ++e) {
+      // In-plane outward normal of edge (v_e, v_e+1); k_e is fitted against the float m_e, so the
+      // face is on its inner side whatever the rounding (a degenerate face gets m = 0, k = 0).
+      const Vec3 m = (t[(e + 1) % 3] - t[e]).cross(n);
+      const Vec3 mu = m.norm() > 0 && n.norm() > 0 ? Vec3(m.normalized()) : Vec3::Zero();
+      b.mx[e][k] = static_cast<float>(mu.x()), b.my[e][k] = static_cast<float>(mu.y()), b.mz[e][k] = static_cast<float>(mu.z());
+      const Vec3 mf(b.mx[e][k], b.my[e][k], b.mz[e][k]);
+      double k_max = -std::numeric_limits<double>::infinity();
+      for (const auto& v : t) k_max = std::max(k_max, mf.dot(v - origin - cf));
+      b.k[e][k] = round_up(k_max + 1e-12 * std::abs(k_max) + pad);
+    }
   }
   return b;
 }
@@ -261,12 +337,15 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
   tree.origin = origin;
   tree.order = std::move(bin.order);
   tree.nodes.emplace_back();
+  const Fitting fitting{tri, tree.order, pad, origin};
   if (bin.nodes[0].child < 0) {  // a single leaf: one lane
     tree.nodes[0].count = 1;
-    for (int k = 0; k < 4; ++k) set_lane(tree.nodes[0], k, boxes[0], ~(0 << 3 | static_cast<int>(nf)));
+    static constexpr float kWorld[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    fill_lanes(tree.nodes[0], kWorld, {fitting.points(bin.nodes[0])}, pad);
+    for (int k = 0; k < 4; ++k) tree.nodes[0].child[k] = ~(0 << 3 | static_cast<int>(nf));
   } else {
     tree.nodes.reserve(bin.nodes.size() / 2 + 1);
-    collapse(bin, boxes, 0, 0, tree);
+    collapse(bin, boxes, 0, 0, tree, fitting);
   }
   // Leaf lanes carry first face << 3 | count until here; they now point at their LeafBlock.
   for (auto& n : tree.nodes)

@@ -78,7 +78,7 @@ void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detai
       // on random queries memory latency, not arithmetic, is most of the cost (~15 % saved).
       if (kids[k].code >= 0) {
         const char* a = reinterpret_cast<const char*>(&tree.nodes[kids[k].code]);
-        for (int l = 0; l < 4; ++l) __builtin_prefetch(a + 64 * l);
+        for (std::size_t l = 0; l < sizeof(detail::WideNode); l += 64) __builtin_prefetch(a + l);
       } else {
         prefetch_range(&tree.leaves[~kids[k].code], sizeof(detail::LeafBlock));  // its triangles: when opened
       }
