@@ -185,7 +185,9 @@ double fill_lanes(WideNode& node, const float axes[9], const std::vector<std::ve
     node.hx[k] = h[0], node.hy[k] = h[1], node.hz[k] = h[2];
     volume += double(h[0]) * h[1] * h[2];
   }
-  for (int r = 0; r < 9; ++r) node.a[r] = axes[r];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) node.a[c][r] = axes[3 * r + c];
+  for (int c = 0; c < 3; ++c) node.a[c][3] = 0;
   for (std::size_t k = lanes.size(); k < 4; ++k) {  // unused lanes repeat the first box
     node.cx[k] = node.cx[0], node.cy[k] = node.cy[0], node.cz[k] = node.cz[0];
     node.hx[k] = node.hx[0], node.hy[k] = node.hy[0], node.hz[k] = node.hz[0];
@@ -238,6 +240,7 @@ void collapse(const BinaryTree& bin, const std::vector<Box>& boxes, int b, int w
     if (bn.child < 0) node.child[k] = ~(bn.begin << 3 | (bn.end - bn.begin));
     else inner.emplace_back(k, kids[k]);
   }
+  for (int k = 0; k < 4; ++k) node.first_face[k] = 0;
   for (int k = node.count; k < 4; ++k) node.child[k] = -1;  // unused
   for (const auto& [k, c] : inner) {
     node.child[k] = static_cast<int>(out.nodes.size());
@@ -354,6 +357,7 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
         const int code = ~n.child[k];
         tree.leaves.push_back(make_leaf(tri, tree.order, code >> 3, code & 7, pad, origin));
         n.child[k] = ~static_cast<int>(tree.leaves.size() - 1);
+        n.first_face[k] = code >> 3;
       }
   return tree;
 }

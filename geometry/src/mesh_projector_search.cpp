@@ -5,16 +5,20 @@
 #include <tbb/parallel_for.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "internal/mesh_projector_impl.hpp"
 
 namespace strata {
 namespace {
 
-void prefetch_range(const void* p, std::size_t bytes) {
-  const char* a = static_cast<const char*>(p);
-  for (std::size_t l = 0; l < bytes; l += 64) __builtin_prefetch(a + l);
-  __builtin_prefetch(a + bytes - 1);
+// Prefetches the cache lines of `count` objects at p (a 64-byte aligned type: exactly its lines).
+template <class T>
+void prefetch(const T* p, std::size_t count = 1) {
+  const auto start = reinterpret_cast<std::uintptr_t>(p) & ~std::uintptr_t{63};
+  constexpr std::size_t extra = alignof(T) % 64 == 0 ? 0 : 1;  // an unaligned run may straddle one more line
+  const std::size_t lines = (count * sizeof(T) + 63) / 64 + extra;
+  for (std::size_t l = 0; l < lines; ++l) __builtin_prefetch(reinterpret_cast<const char*>(start + 64 * l));
 }
 
 }  // namespace
@@ -43,7 +47,6 @@ void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detai
     if (e.lb > reach()) continue;
     if (e.code < 0) {
       const detail::LeafBlock& leaf = tree.leaves[~e.code];
-      prefetch_range(&tri[leaf.begin], leaf.count * sizeof(tri[0]));  // while the bounds are computed
       float lb[4];
       detail::leaf_lower_bounds(leaf, q, q_scale, lb);
       for (int k = 0; k < leaf.count; ++k) {
@@ -68,22 +71,22 @@ void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detai
     int m = 0;
     for (int k = 0; k < n.count; ++k) {
       if (lb[k] > r) continue;
-      Entry x{n.child[k], lb[k]};
+      // Fetch what the pending entry will read (the nearest is opened next, the others soon): on
+      // random queries memory latency, not arithmetic, is most of the cost. A leaf's triangles
+      // are fetched with its bounds, long before its faces are evaluated.
+      const int code = n.child[k];
+      if (code >= 0) {
+        prefetch(&tree.nodes[code]);
+      } else {
+        prefetch(&tree.leaves[~code]);
+        prefetch(&tri[n.first_face[k]], 4);  // <= 4 faces (past the last one: harmless)
+      }
+      const Entry x{code, lb[k]};
       int i = m++;
       for (; i > 0 && kids[i - 1].lb < x.lb; --i) kids[i] = kids[i - 1];  // descending bound
       kids[i] = x;
     }
-    for (int k = 0; k < m; ++k) {
-      // Fetch what the pending entries will read (the nearest is opened next, the others soon):
-      // on random queries memory latency, not arithmetic, is most of the cost (~15 % saved).
-      if (kids[k].code >= 0) {
-        const char* a = reinterpret_cast<const char*>(&tree.nodes[kids[k].code]);
-        for (std::size_t l = 0; l < sizeof(detail::WideNode); l += 64) __builtin_prefetch(a + l);
-      } else {
-        prefetch_range(&tree.leaves[~kids[k].code], sizeof(detail::LeafBlock));  // its triangles: when opened
-      }
-      stack[top++] = kids[k];
-    }
+    for (int k = 0; k < m; ++k) stack[top++] = kids[k];
   }
 }
 

@@ -27,8 +27,9 @@ namespace strata::detail {
 struct alignas(64) WideNode {
   float cx[4], cy[4], cz[4];  ///< box centres, frame coordinates
   float hx[4], hy[4], hz[4];  ///< half extents along the frame's axes
-  float a[9];                 ///< frame, row-major
+  float a[3][4];              ///< frame by columns: a[c][r] = row r, column c (lane 3 unused)
   int child[4];               ///< >= 0: wide node index; < 0: leaf, ~child = index of its LeafBlock
+  int first_face[4];          ///< a leaf lane's first face (tree order), so its triangles can be fetched early
   int count = 0;              ///< lanes in use (1..4)
 };
 
@@ -38,14 +39,14 @@ struct alignas(64) WideNode {
 /// (a q in float errs by < 4e-7 |q|_1), and the float frame is orthonormal to 1e-6, hence the
 /// factor (1 - 4e-6).
 inline void wide_lower_bounds(const WideNode& n, const float q[3], float q_scale, float out[4]) {
-  const float y0 = n.a[0] * q[0] + n.a[1] * q[1] + n.a[2] * q[2];
-  const float y1 = n.a[3] * q[0] + n.a[4] * q[1] + n.a[5] * q[2];
-  const float y2 = n.a[6] * q[0] + n.a[7] * q[1] + n.a[8] * q[2];
 #if defined(__SSE2__)
   const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps();
-  const __m128 d0 = _mm_sub_ps(_mm_set1_ps(y0), _mm_load_ps(n.cx));
-  const __m128 d1 = _mm_sub_ps(_mm_set1_ps(y1), _mm_load_ps(n.cy));
-  const __m128 d2 = _mm_sub_ps(_mm_set1_ps(y2), _mm_load_ps(n.cz));
+  const __m128 y = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(n.a[0]), _mm_set1_ps(q[0])),
+                                         _mm_mul_ps(_mm_load_ps(n.a[1]), _mm_set1_ps(q[1]))),
+                              _mm_mul_ps(_mm_load_ps(n.a[2]), _mm_set1_ps(q[2])));  // a q
+  const __m128 d0 = _mm_sub_ps(_mm_shuffle_ps(y, y, 0x00), _mm_load_ps(n.cx));
+  const __m128 d1 = _mm_sub_ps(_mm_shuffle_ps(y, y, 0x55), _mm_load_ps(n.cy));
+  const __m128 d2 = _mm_sub_ps(_mm_shuffle_ps(y, y, 0xaa), _mm_load_ps(n.cz));
   const __m128 h0 = _mm_load_ps(n.hx), h1 = _mm_load_ps(n.hy), h2 = _mm_load_ps(n.hz);
   const __m128 a0 = _mm_andnot_ps(sign, d0), a1 = _mm_andnot_ps(sign, d1), a2 = _mm_andnot_ps(sign, d2);
   const __m128 o0 = _mm_max_ps(_mm_sub_ps(a0, h0), zero);
@@ -56,7 +57,8 @@ inline void wide_lower_bounds(const WideNode& n, const float q[3], float q_scale
                                   _mm_add_ps(_mm_add_ps(h0, h1), h2));
   _mm_storeu_ps(out, _mm_sub_ps(_mm_mul_ps(dist, _mm_set1_ps(1 - 4e-6f)), _mm_mul_ps(scale, _mm_set1_ps(4e-6f))));
 #else
-  const float y[3] = {y0, y1, y2};
+  float y[3];
+  for (int r = 0; r < 3; ++r) y[r] = n.a[0][r] * q[0] + n.a[1][r] * q[1] + n.a[2][r] * q[2];
   for (int k = 0; k < 4; ++k) {
     const float c[3] = {n.cx[k], n.cy[k], n.cz[k]}, h[3] = {n.hx[k], n.hy[k], n.hz[k]};
     float s = 0, scale = q_scale;
