@@ -15,6 +15,7 @@ namespace strata::detail {
 namespace {
 
 constexpr unsigned kMaxLeaf = 4;  // faces per leaf: a leaf test is a few exact triangle distances
+constexpr float kWorld[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // the world axes as a frame (row-major)
 
 // The binary tree as Embree builds it, flattened (siblings adjacent), and its fitted boxes.
 struct BinaryNode {
@@ -203,7 +204,6 @@ void fit_wide_node(WideNode& node, const std::vector<int>& kids, int parent, con
   for (int kid : kids) lanes.push_back(fitting.points(bin.nodes[kid]));
   std::vector<const float*> frames{boxes[parent].axes};
   for (int kid : kids) frames.push_back(boxes[kid].axes);
-  static constexpr float kWorld[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   frames.push_back(kWorld);
   const float* best = kWorld;
   double best_volume = std::numeric_limits<double>::infinity();
@@ -343,7 +343,6 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
   const Fitting fitting{tri, tree.order, pad, origin};
   if (bin.nodes[0].child < 0) {  // a single leaf: one lane
     tree.nodes[0].count = 1;
-    static constexpr float kWorld[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
     fill_lanes(tree.nodes[0], kWorld, {fitting.points(bin.nodes[0])}, pad);
     for (int k = 0; k < 4; ++k) tree.nodes[0].child[k] = ~(0 << 3 | static_cast<int>(nf));
   } else {

@@ -1,9 +1,10 @@
 #pragma once
 // Bounding-volume hierarchy for exact closest-point search. Embree's SAH builder
-// (rtcBuildBVH) decides a binary hierarchy; every node then gets an oriented bounding box
-// fitted to its triangles, and the tree is collapsed to 4 children per node. Oriented boxes hug flat patches, so a query far
-// above a surface prunes the patch beside its foot point, which axis-aligned float boxes
-// (Embree's own scene BVH) cannot: that is where most of a point query's time goes.
+// (rtcBuildBVH) decides a binary hierarchy, which is collapsed to 4 children per node; the four
+// child boxes of a node are oriented, in one frame chosen per node. Oriented boxes hug flat
+// patches, so a query far above a surface prunes the patch beside its foot point, which
+// axis-aligned float boxes (Embree's own scene BVH) cannot: that is where most of a point
+// query's time goes.
 #include <Eigen/Core>
 #if defined(__SSE2__)
 #include <xmmintrin.h>
@@ -19,8 +20,8 @@
 namespace strata::detail {
 
 /// A node of the 4-wide tree as queries read it: four boxes in float that share one orthonormal
-/// frame (the rows of `a`: principal axes of the node, of a child, or the world's, whichever
-/// boxes the children tightest), structure of arrays so that one SSE pass bounds all four. Each
+/// frame a (its rows are the axes: principal axes of the node, of a child, or the world's,
+/// whichever boxes the children tightest), structure of arrays so that one SSE pass bounds all four. Each
 /// box contains its subtree's triangles exactly: in frame coordinates y = a (x - origin) the
 /// triangles lie in |y - centre| <= half componentwise, the extents rounded outward against the
 /// stored floats. One frame per node instead of one per box keeps a node in three cache lines.
