@@ -22,8 +22,9 @@ struct BinaryNode {
   int child = -1;          // first of two adjacent children; -1 for a leaf
   int begin = 0, end = 0;  // faces [begin, end) in tree order
 };
-struct Box {
-  float center[3], half[3], axes[9];
+struct NodeFrame {
+  float axes[9];  // rows: the node's principal axes or the world's, in float
+  double size;    // sum of the half extents of the node's box in that frame: ranks children when collapsing
 };
 struct BinaryTree {
   std::vector<BinaryNode> nodes;
@@ -86,16 +87,15 @@ void flatten(const BuildNode* b, int index, BinaryTree& tree) {
   tree.nodes[index].end = static_cast<int>(tree.order.size());
 }
 
-// Padded half extents (in double) of the points along the rows of `axes` about the box's own
-// centre, which is returned in `center`; the product of the extents ranks candidate frames.
-double fit(const std::vector<Vec3>& pts, const Eigen::Matrix3d& axes, double pad, Vec3& center, Vec3& half) {
+// Padded half extents (in double) of the points' box along the rows of `axes`; the returned
+// product of the extents ranks candidate frames.
+double fit(const std::vector<Vec3>& pts, const Eigen::Matrix3d& axes, double pad, Vec3& half) {
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   for (const auto& v : pts) {
     const Vec3 l = axes * v;
     lo = lo.cwiseMin(l), hi = hi.cwiseMax(l);
   }
   half = 0.5 * (hi - lo) + Vec3::Constant(pad);
-  center = axes.transpose() * (0.5 * (lo + hi));
   return half.prod();
 }
 
@@ -115,11 +115,10 @@ std::vector<Vec3> node_points(const BinaryNode& node, const std::vector<std::arr
   return pts;
 }
 
-// The node's box: the smaller of a principal-axes box and an axis-aligned one, then stored in
-// float. The float axes and centre are taken as exact values and the extents recomputed
-// against them in double, so the float box contains every vertex (up to `pad`).
-Box fit_node(const BinaryNode& node, const std::vector<std::array<Vec3, 3>>& tri,
-                    const std::vector<int>& order, double pad, const Vec3& origin) {
+// The node's frame: its principal axes or the world's, whichever gives the smaller box. It is a
+// candidate for the shared frame of a wide node (fit_wide_node fits the stored boxes).
+NodeFrame fit_node(const BinaryNode& node, const std::vector<std::array<Vec3, 3>>& tri,
+                   const std::vector<int>& order, double pad, const Vec3& origin) {
   const std::vector<Vec3> pts = node_points(node, tri, order, origin);
   Vec3 mean = Vec3::Zero();
   for (const auto& v : pts) mean += v;
@@ -128,25 +127,19 @@ Box fit_node(const BinaryNode& node, const std::vector<std::array<Vec3, 3>>& tri
   for (const auto& v : pts) cov += (v - mean) * (v - mean).transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
-  Vec3 center, half;
-  const double aligned = fit(pts, axes, pad, center, half);
+  Vec3 half;
+  double volume = fit(pts, axes, pad, half);
   if (eig.info() == Eigen::Success) {
     Eigen::Matrix3d principal = eig.eigenvectors().transpose();
     principal.row(2) = principal.row(0).cross(principal.row(1));
-    Vec3 c2, h2;
-    if (fit(pts, principal, pad, c2, h2) < aligned) axes = principal, center = c2;
+    Vec3 h2;
+    const double v2 = fit(pts, principal, pad, h2);
+    if (v2 < volume) axes = principal, half = h2, volume = v2;
   }
-  Box out{};
-  Eigen::Matrix3d axes_f;
-  Vec3 center_f;
-  for (int r = 0; r < 3; ++r) {
-    out.center[r] = static_cast<float>(center[r]);
-    center_f[r] = out.center[r];
-    for (int c = 0; c < 3; ++c) out.axes[3 * r + c] = static_cast<float>(axes(r, c)), axes_f(r, c) = out.axes[3 * r + c];
-  }
-  Vec3 reach = Vec3::Zero();
-  for (const auto& v : pts) reach = reach.cwiseMax((axes_f * (v - center_f)).cwiseAbs());
-  for (int r = 0; r < 3; ++r) out.half[r] = round_up(reach[r] * (1 + 1e-12) + pad);
+  NodeFrame out{};
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out.axes[3 * r + c] = static_cast<float>(axes(r, c));
+  out.size = half.sum();
   return out;
 }
 
@@ -199,7 +192,7 @@ double fill_lanes(WideNode& node, const float axes[9], const std::vector<std::ve
 // The node's shared frame: of the world axes, the frame fitted to the whole node and the frames
 // fitted to each child, the one whose child boxes have the least total volume.
 void fit_wide_node(WideNode& node, const std::vector<int>& kids, int parent, const BinaryTree& bin,
-                   const std::vector<Box>& boxes, const Fitting& fitting) {
+                   const std::vector<NodeFrame>& boxes, const Fitting& fitting) {
   std::vector<std::vector<Vec3>> lanes;
   for (int kid : kids) lanes.push_back(fitting.points(bin.nodes[kid]));
   std::vector<const float*> frames{boxes[parent].axes};
@@ -216,15 +209,15 @@ void fit_wide_node(WideNode& node, const std::vector<int>& kids, int parent, con
 
 // Collapses the binary subtree at b into wide node `w`: the children are the binary node's
 // descendants obtained by repeatedly opening the inner child with the largest box, up to four.
-void collapse(const BinaryTree& bin, const std::vector<Box>& boxes, int b, int w, DistanceTree& out,
+void collapse(const BinaryTree& bin, const std::vector<NodeFrame>& boxes, int b, int w, DistanceTree& out,
               const Fitting& fitting) {
   std::vector<int> kids{bin.nodes[b].child, bin.nodes[b].child + 1};
   while (kids.size() < 4) {
     int open = -1;
-    float widest = -1;
+    double widest = -1;
     for (std::size_t k = 0; k < kids.size(); ++k) {
-      const auto& h = boxes[kids[k]].half;
-      if (bin.nodes[kids[k]].child >= 0 && h[0] + h[1] + h[2] > widest) widest = h[0] + h[1] + h[2], open = static_cast<int>(k);
+      const double size = boxes[kids[k]].size;
+      if (bin.nodes[kids[k]].child >= 0 && size > widest) widest = size, open = static_cast<int>(k);
     }
     if (open < 0) break;
     const int c = bin.nodes[kids[open]].child;
@@ -332,7 +325,7 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
     rtcReleaseBVH(bvh);  // frees every node the callbacks allocated
   }
   if (bin.order.size() != nf) throw Error("Embree: the closest-point hierarchy lost faces (rtcBuildBVH)");
-  std::vector<Box> boxes(bin.nodes.size());
+  std::vector<NodeFrame> boxes(bin.nodes.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bin.nodes.size(), 16), [&](const auto& r) {
     for (std::size_t i = r.begin(); i != r.end(); ++i) boxes[i] = fit_node(bin.nodes[i], tri, bin.order, pad, origin);
   });
