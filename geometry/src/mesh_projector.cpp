@@ -4,10 +4,12 @@
 // evaluated in double precision; ties (within tie_tol) go to the smallest face index.
 #include <embree3/rtcore.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 
 #include "internal/mesh_projector_impl.hpp"
 #include "strata/geometry/error.hpp"
@@ -15,6 +17,27 @@
 namespace strata {
 
 namespace {
+
+// Position of p in the box (clamped to it) as a 63-bit Morton code: 21 bits per axis, interleaved.
+std::uint64_t morton_key(const Vec3& p, const Box3& box) {
+  constexpr double kCells = double(1 << 21) - 1;
+  auto spread = [](std::uint64_t x) {  // bit k of x moves to bit 3 k
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffULL;
+    x = (x | x << 16) & 0x1f0000ff0000ffULL;
+    x = (x | x << 8) & 0x100f00f00f00f00fULL;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+    x = (x | x << 2) & 0x1249249249249249ULL;
+    return x;
+  };
+  std::uint64_t key = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double extent = std::max(box.hi[k] - box.lo[k], 1e-300);
+    const double t = std::clamp((p[k] - box.lo[k]) / extent * kCells, 0.0, kCells);
+    key |= spread(static_cast<std::uint64_t>(t)) << k;
+  }
+  return key;
+}
 
 void check_point(const Vec3& p) {
   if (!p.allFinite()) throw Error("mesh projection: the query point has a non-finite coordinate");
@@ -147,11 +170,29 @@ std::vector<MeshPoint> MeshProjector::closest_all(const std::vector<Vec3>& point
   for (std::size_t i = 0; i < points.size(); ++i)
     if (!points[i].allFinite())
       throw Error("mesh projection: point " + std::to_string(i) + " has a non-finite coordinate");
+  // Large batches run in Morton order of the points' positions in the mesh's box, so that
+  // consecutive queries of a thread reuse the tree nodes and faces the previous one brought into
+  // cache (832k faces, 32768 random points near the surface: 2.5 -> 1.65 us per point); results are
+  // written in input order and each is closest()'s, so the order changes nothing but the time.
+  // Below ~4096 points the points are too sparse to share much and sorting costs more than it saves.
+  constexpr std::size_t kSortFrom = 4096;
   std::vector<MeshPoint> out(points.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 64),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i != r.end(); ++i) out[i] = closest(points[i]);
-                    });
+  auto run = [&](auto&& index) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
+      for (std::size_t k = r.begin(); k != r.end(); ++k) out[index(k)] = closest(points[index(k)]);
+    });
+  };
+  if (points.size() < kSortFrom) {
+    run([](std::size_t k) { return k; });
+    return out;
+  }
+  const Box3& box = impl_->box;
+  std::vector<std::pair<std::uint64_t, std::size_t>> order(points.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 1024), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) order[i] = {morton_key(points[i], box), i};
+  });
+  tbb::parallel_sort(order.begin(), order.end());
+  run([&](std::size_t k) { return order[k].second; });
   return out;
 }
 

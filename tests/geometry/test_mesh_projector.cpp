@@ -202,14 +202,21 @@ TEST(MeshProjector, ClosestNearEqualsClosestAlongTrajectory) {
 }
 
 TEST(MeshProjector, ClosestAllEqualsClosest) {
+  // 4000 points run in input order, 9000 (with points outside the box) in Morton order: both
+  // must return closest()'s answer in input order.
   const MeshProjector& proj = projector("armadillo.off");
-  const auto pts = near_points(proj, 4000, -0.01, 0.05, 21);
-  const auto all = proj.closest_all(pts);
-  ASSERT_EQ(all.size(), pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    const MeshPoint r = proj.closest(pts[i]);
-    ASSERT_EQ(all[i].face, r.face);
-    ASSERT_EQ(all[i].signed_distance, r.signed_distance);
+  for (const std::size_t n : {4000, 9000}) {
+    auto pts = near_points(proj, n, -0.01, 0.05, 21);
+    const Vec3 outside = proj.bounds().hi + Vec3::Constant(proj.bounds().diagonal());
+    pts[n / 2] = outside, pts[n / 3] = -outside;
+    const auto all = proj.closest_all(pts);
+    ASSERT_EQ(all.size(), pts.size());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const MeshPoint r = proj.closest(pts[i]);
+      ASSERT_EQ(all[i].face, r.face) << "point " << i << " of " << n;
+      ASSERT_EQ(all[i].signed_distance, r.signed_distance) << "point " << i << " of " << n;
+      ASSERT_EQ(all[i].point, r.point) << "point " << i << " of " << n;
+    }
   }
 }
 
