@@ -270,10 +270,10 @@ void per_step(benchmark::State& st, const Fixture& fx, Init&& init, Step&& step)
   });
 }
 
-/// One batch call per iteration, cycling through the batches.
+/// One batch call per iteration, cycling through the batches (of `items` points each).
 template <class Batch, class F>
-void per_batch(benchmark::State& st, const std::vector<Batch>& batches, F&& f) {
-  timed_loop(st, CLOCK_PROCESS_CPUTIME_ID, kBatch, [&](std::size_t k) { f(batches[k % batches.size()]); });
+void per_batch(benchmark::State& st, const std::vector<Batch>& batches, F&& f, std::size_t items = kBatch) {
+  timed_loop(st, CLOCK_PROCESS_CPUTIME_ID, items, [&](std::size_t k) { f(batches[k % batches.size()]); });
 }
 
 void add(const Fixture& fx, const std::string& query, const std::string& method, bool threaded,
@@ -307,6 +307,11 @@ void register_all() {
         for (std::size_t b = 0; b + kBatch <= pts.size(); b += kBatch)
           batches.emplace_back(pts.begin() + b, pts.begin() + b + kBatch);
         per_batch(st, batches, [&](const sb::Points& b) { benchmark::DoNotOptimize(fx.strata->closest_all(b)); });
+      });
+      // The whole query set in one call: large batches run in Morton order inside closest_all.
+      add(fx, query, "strata closest_all (one call, all points)", false, [&fx, &pts](benchmark::State& st) {
+        const std::vector<sb::Points> all{pts};
+        per_batch(st, all, [&](const sb::Points& b) { benchmark::DoNotOptimize(fx.strata->closest_all(b)); }, pts.size());
       });
       add(fx, query, "CGAL AABB_tree closest_point", true, [&fx, &pts](benchmark::State& st) {
         per_point(st, pts, [&](const Eigen::Vector3d& p) { benchmark::DoNotOptimize(fx.cgal->closest(p)); });
