@@ -17,7 +17,7 @@ namespace {
 constexpr unsigned kMaxLeaf = 4;  // faces per leaf: a leaf test is a few exact triangle distances
 constexpr float kWorld[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  // the world axes as a frame (row-major)
 
-// The binary tree as Embree builds it, flattened (siblings adjacent), and its fitted boxes.
+// The binary tree as Embree builds it, flattened (siblings adjacent), and the frame of each node.
 struct BinaryNode {
   int child = -1;          // first of two adjacent children; -1 for a leaf
   int begin = 0, end = 0;  // faces [begin, end) in tree order
@@ -192,11 +192,11 @@ double fill_lanes(WideNode& node, const float axes[9], const std::vector<std::ve
 // The node's shared frame: of the world axes, the frame fitted to the whole node and the frames
 // fitted to each child, the one whose child boxes have the least total volume.
 void fit_wide_node(WideNode& node, const std::vector<int>& kids, int parent, const BinaryTree& bin,
-                   const std::vector<NodeFrame>& boxes, const Fitting& fitting) {
+                   const std::vector<NodeFrame>& node_frames, const Fitting& fitting) {
   std::vector<std::vector<Vec3>> lanes;
   for (int kid : kids) lanes.push_back(fitting.points(bin.nodes[kid]));
-  std::vector<const float*> frames{boxes[parent].axes};
-  for (int kid : kids) frames.push_back(boxes[kid].axes);
+  std::vector<const float*> frames{node_frames[parent].axes};
+  for (int kid : kids) frames.push_back(node_frames[kid].axes);
   frames.push_back(kWorld);
   const float* best = kWorld;
   double best_volume = std::numeric_limits<double>::infinity();
@@ -209,14 +209,14 @@ void fit_wide_node(WideNode& node, const std::vector<int>& kids, int parent, con
 
 // Collapses the binary subtree at b into wide node `w`: the children are the binary node's
 // descendants obtained by repeatedly opening the inner child with the largest box, up to four.
-void collapse(const BinaryTree& bin, const std::vector<NodeFrame>& boxes, int b, int w, DistanceTree& out,
+void collapse(const BinaryTree& bin, const std::vector<NodeFrame>& node_frames, int b, int w, DistanceTree& out,
               const Fitting& fitting) {
   std::vector<int> kids{bin.nodes[b].child, bin.nodes[b].child + 1};
   while (kids.size() < 4) {
     int open = -1;
     double widest = -1;
     for (std::size_t k = 0; k < kids.size(); ++k) {
-      const double size = boxes[kids[k]].size;
+      const double size = node_frames[kids[k]].size;
       if (bin.nodes[kids[k]].child >= 0 && size > widest) widest = size, open = static_cast<int>(k);
     }
     if (open < 0) break;
@@ -226,7 +226,7 @@ void collapse(const BinaryTree& bin, const std::vector<NodeFrame>& boxes, int b,
   }
   WideNode node;
   node.count = static_cast<int>(kids.size());
-  fit_wide_node(node, kids, b, bin, boxes, fitting);
+  fit_wide_node(node, kids, b, bin, node_frames, fitting);
   std::vector<std::pair<int, int>> inner;  // (lane, binary node) still to collapse
   for (int k = 0; k < node.count; ++k) {
     const auto& bn = bin.nodes[kids[k]];
@@ -240,7 +240,7 @@ void collapse(const BinaryTree& bin, const std::vector<NodeFrame>& boxes, int b,
     out.nodes.emplace_back();
   }
   out.nodes[w] = node;
-  for (const auto& [k, c] : inner) collapse(bin, boxes, c, out.nodes[w].child[k], out, fitting);
+  for (const auto& [k, c] : inner) collapse(bin, node_frames, c, out.nodes[w].child[k], out, fitting);
 }
 
 // The leaf's face bounds, fitted (in double) against the stored float centroid and normal.
@@ -325,9 +325,9 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
     rtcReleaseBVH(bvh);  // frees every node the callbacks allocated
   }
   if (bin.order.size() != nf) throw Error("Embree: the closest-point hierarchy lost faces (rtcBuildBVH)");
-  std::vector<NodeFrame> boxes(bin.nodes.size());
+  std::vector<NodeFrame> node_frames(bin.nodes.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bin.nodes.size(), 16), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) boxes[i] = fit_node(bin.nodes[i], tri, bin.order, pad, origin);
+    for (std::size_t i = r.begin(); i != r.end(); ++i) node_frames[i] = fit_node(bin.nodes[i], tri, bin.order, pad, origin);
   });
   DistanceTree tree;
   tree.origin = origin;
@@ -340,7 +340,7 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
     for (int k = 0; k < 4; ++k) tree.nodes[0].child[k] = ~(0 << 3 | static_cast<int>(nf));
   } else {
     tree.nodes.reserve(bin.nodes.size() / 2 + 1);
-    collapse(bin, boxes, 0, 0, tree, fitting);
+    collapse(bin, node_frames, 0, 0, tree, fitting);
   }
   // Leaf lanes carry first face << 3 | count until here; they now point at their LeafBlock.
   for (auto& n : tree.nodes)
