@@ -1,6 +1,6 @@
 // build_distance_tree: Embree's SAH builder (rtcBuildBVH, user node layout) makes the
 // hierarchy; it is then flattened, every binary node gets a frame (its principal axes or the
-// world's, the smaller box), and it is collapsed to 4-wide nodes whose four child boxes share the
+// world's, the smaller box), and it is collapsed to 8-wide nodes whose child boxes share the
 // one of those frames that boxes them tightest; boxes are stored in float, rounded outward.
 #include <embree3/rtcore.h>
 #include <tbb/parallel_for.h>
@@ -182,7 +182,7 @@ double fill_lanes(WideNode& node, const float axes[9], const std::vector<std::ve
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) node.a[c][r] = axes[3 * r + c];
   for (int c = 0; c < 3; ++c) node.a[c][3] = 0;
-  for (std::size_t k = lanes.size(); k < 4; ++k) {  // unused lanes repeat the first box
+  for (std::size_t k = lanes.size(); k < static_cast<std::size_t>(kLanes); ++k) {  // unused lanes repeat the first box
     node.cx[k] = node.cx[0], node.cy[k] = node.cy[0], node.cz[k] = node.cz[0];
     node.hx[k] = node.hx[0], node.hy[k] = node.hy[0], node.hz[k] = node.hz[0];
   }
@@ -208,11 +208,11 @@ void fit_wide_node(WideNode& node, const std::vector<int>& kids, int parent, con
 }
 
 // Collapses the binary subtree at b into wide node `w`: the children are the binary node's
-// descendants obtained by repeatedly opening the inner child with the largest box, up to four.
+// descendants obtained by repeatedly opening the inner child with the largest box, up to kLanes.
 void collapse(const BinaryTree& bin, const std::vector<NodeFrame>& node_frames, int b, int w, DistanceTree& out,
               const Fitting& fitting) {
   std::vector<int> kids{bin.nodes[b].child, bin.nodes[b].child + 1};
-  while (kids.size() < 4) {
+  while (kids.size() < static_cast<std::size_t>(kLanes)) {
     int open = -1;
     double widest = -1;
     for (std::size_t k = 0; k < kids.size(); ++k) {
@@ -233,8 +233,8 @@ void collapse(const BinaryTree& bin, const std::vector<NodeFrame>& node_frames, 
     if (bn.child < 0) node.child[k] = ~(bn.begin << 3 | (bn.end - bn.begin));
     else inner.emplace_back(k, kids[k]);
   }
-  for (int k = 0; k < 4; ++k) node.first_face[k] = 0;
-  for (int k = node.count; k < 4; ++k) node.child[k] = -1;  // unused
+  for (int k = 0; k < kLanes; ++k) node.first_face[k] = 0;
+  for (int k = node.count; k < kLanes; ++k) node.child[k] = -1;  // unused
   for (const auto& [k, c] : inner) {
     node.child[k] = static_cast<int>(out.nodes.size());
     out.nodes.emplace_back();
@@ -337,7 +337,7 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
   if (bin.nodes[0].child < 0) {  // a single leaf: one lane
     tree.nodes[0].count = 1;
     fill_lanes(tree.nodes[0], kWorld, {fitting.points(bin.nodes[0])}, pad);
-    for (int k = 0; k < 4; ++k) tree.nodes[0].child[k] = ~(0 << 3 | static_cast<int>(nf));
+    for (int k = 0; k < kLanes; ++k) tree.nodes[0].child[k] = ~(0 << 3 | static_cast<int>(nf));
   } else {
     tree.nodes.reserve(bin.nodes.size() / 2 + 1);
     collapse(bin, node_frames, 0, 0, tree, fitting);

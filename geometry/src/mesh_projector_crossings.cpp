@@ -56,7 +56,7 @@ std::optional<int> MeshProjector::Impl::winding_by_crossings(const Vec3& p, int 
   const float q[3] = {static_cast<float>(rel.x()), static_cast<float>(rel.y()), static_cast<float>(rel.z())};
   const float q_scale = std::abs(q[0]) + std::abs(q[1]) + std::abs(q[2]);
   int w = side_label[g];
-  std::array<int, 256> stack;
+  std::array<int, 64 * detail::kLanes> stack;  // < kLanes pending siblings per level, depth <= 48
   int top = 0;
   stack[top++] = 0;
   while (top > 0) {
@@ -80,7 +80,7 @@ std::optional<int> MeshProjector::Impl::winding_by_crossings(const Vec3& p, int 
       continue;
     }
     const auto& n = tree.nodes[code];
-    float lb[4];
+    float lb[detail::kLanes];
     detail::wide_lower_bounds(n, q, q_scale, lb);
     for (int k = 0; k < n.count; ++k)
       if (lb[k] <= radius) stack[top++] = n.child[k];

@@ -33,7 +33,7 @@ void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detai
     int code;  ///< >= 0: wide node; < 0: leaf (~code = its LeafBlock)
     float lb;  ///< lower bound of the distance to its faces
   };
-  std::array<Entry, 256> stack;  // <= 3 pending siblings per level, depth <= 48
+  std::array<Entry, 64 * detail::kLanes> stack;  // < kLanes pending siblings per level, depth <= 48
   int top = 0;
   double best = radius;
   const double slack = 1e-13 * ((p - tree.origin).norm() + radius + diag);
@@ -64,10 +64,10 @@ void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detai
       continue;
     }
     const auto& n = tree.nodes[e.code];
-    float lb[4];
+    float lb[detail::kLanes];
     detail::wide_lower_bounds(n, q, q_scale, lb);
     const double r = reach();
-    Entry kids[4];
+    Entry kids[detail::kLanes];
     int m = 0;
     for (int k = 0; k < n.count; ++k) {
       if (lb[k] > r) continue;

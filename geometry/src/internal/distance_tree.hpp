@@ -1,6 +1,6 @@
 #pragma once
 // Bounding-volume hierarchy for exact closest-point search. Embree's SAH builder
-// (rtcBuildBVH) decides a binary hierarchy, which is collapsed to 4 children per node; the four
+// (rtcBuildBVH) decides a binary hierarchy, which is collapsed to 8 children per node; the
 // child boxes of a node are oriented, in one frame chosen per node. Oriented boxes hug flat
 // patches, so a query far above a surface prunes the patch beside its foot point, which
 // axis-aligned float boxes (Embree's own scene BVH) cannot: that is where most of a point
@@ -19,19 +19,23 @@
 
 namespace strata::detail {
 
-/// A node of the 4-wide tree as queries read it: four boxes in float that share one orthonormal
+inline constexpr int kLanes = 8;  ///< children per wide node (a multiple of 4: one SSE pass per 4)
+
+/// A node of the 8-wide tree as queries read it: up to eight boxes in float that share one orthonormal
 /// frame a (its rows are the axes: principal axes of the node, of a child, or the world's,
-/// whichever boxes the children tightest), structure of arrays so that one SSE pass bounds all four. Each
+/// whichever boxes the children tightest), structure of arrays so that two SSE passes bound all eight. Each
 /// box contains its subtree's triangles exactly: in frame coordinates y = a (x - origin) the
 /// triangles lie in |y - centre| <= half componentwise, the extents rounded outward against the
-/// stored floats. One frame per node instead of one per box keeps a node in three cache lines.
+/// stored floats. One frame per node instead of one per box keeps a node in five cache lines. Eight
+/// lanes instead of four: 30 % fewer nodes per query (armadillo near the surface 17.8 -> 12.2), so a
+/// random query waits on fewer dependent fetches.
 struct alignas(64) WideNode {
-  float cx[4], cy[4], cz[4];  ///< box centres, frame coordinates
-  float hx[4], hy[4], hz[4];  ///< half extents along the frame's axes
+  float cx[kLanes], cy[kLanes], cz[kLanes];  ///< box centres, frame coordinates
+  float hx[kLanes], hy[kLanes], hz[kLanes];  ///< half extents along the frame's axes
   float a[3][4];              ///< frame by columns: a[c][r] = row r, column c (lane 3 unused)
-  int child[4];               ///< >= 0: wide node index; < 0: leaf, ~child = index of its LeafBlock
-  int first_face[4];          ///< a leaf lane's first face (tree order), so its triangles can be fetched early
-  int count = 0;              ///< lanes in use (1..4)
+  int child[kLanes];          ///< >= 0: wide node index; < 0: leaf, ~child = index of its LeafBlock
+  int first_face[kLanes];     ///< a leaf lane's first face (tree order), so its triangles can be fetched early
+  int count = 0;              ///< lanes in use (1..kLanes)
 };
 
 /// Lower bounds of the distance from q (relative to the tree's origin, in float; q_scale = |q|_1)
@@ -39,28 +43,33 @@ struct alignas(64) WideNode {
 /// with d = a q - centre, the error of the box distance is below 4e-6 (|q|_1 + |d|_1 + |half|_1)
 /// (a q in float errs by < 4e-7 |q|_1), and the float frame is orthonormal to 1e-6, hence the
 /// factor (1 - 4e-6).
-inline void wide_lower_bounds(const WideNode& n, const float q[3], float q_scale, float out[4]) {
+inline void wide_lower_bounds(const WideNode& n, const float q[3], float q_scale, float out[kLanes]) {
 #if defined(__SSE2__)
   const __m128 sign = _mm_set1_ps(-0.0f), zero = _mm_setzero_ps();
   const __m128 y = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_load_ps(n.a[0]), _mm_set1_ps(q[0])),
                                          _mm_mul_ps(_mm_load_ps(n.a[1]), _mm_set1_ps(q[1]))),
                               _mm_mul_ps(_mm_load_ps(n.a[2]), _mm_set1_ps(q[2])));  // a q
-  const __m128 d0 = _mm_sub_ps(_mm_shuffle_ps(y, y, 0x00), _mm_load_ps(n.cx));
-  const __m128 d1 = _mm_sub_ps(_mm_shuffle_ps(y, y, 0x55), _mm_load_ps(n.cy));
-  const __m128 d2 = _mm_sub_ps(_mm_shuffle_ps(y, y, 0xaa), _mm_load_ps(n.cz));
-  const __m128 h0 = _mm_load_ps(n.hx), h1 = _mm_load_ps(n.hy), h2 = _mm_load_ps(n.hz);
-  const __m128 a0 = _mm_andnot_ps(sign, d0), a1 = _mm_andnot_ps(sign, d1), a2 = _mm_andnot_ps(sign, d2);
-  const __m128 o0 = _mm_max_ps(_mm_sub_ps(a0, h0), zero);
-  const __m128 o1 = _mm_max_ps(_mm_sub_ps(a1, h1), zero);
-  const __m128 o2 = _mm_max_ps(_mm_sub_ps(a2, h2), zero);
-  const __m128 dist = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(o0, o0), _mm_mul_ps(o1, o1)), _mm_mul_ps(o2, o2)));
-  const __m128 scale = _mm_add_ps(_mm_add_ps(_mm_set1_ps(q_scale), _mm_add_ps(_mm_add_ps(a0, a1), a2)),
-                                  _mm_add_ps(_mm_add_ps(h0, h1), h2));
-  _mm_storeu_ps(out, _mm_sub_ps(_mm_mul_ps(dist, _mm_set1_ps(1 - 4e-6f)), _mm_mul_ps(scale, _mm_set1_ps(4e-6f))));
+  const __m128 y0 = _mm_shuffle_ps(y, y, 0x00), y1 = _mm_shuffle_ps(y, y, 0x55), y2 = _mm_shuffle_ps(y, y, 0xaa);
+  const __m128 qs = _mm_set1_ps(q_scale);
+  for (int l = 0; l < kLanes; l += 4) {
+    const __m128 d0 = _mm_sub_ps(y0, _mm_load_ps(n.cx + l));
+    const __m128 d1 = _mm_sub_ps(y1, _mm_load_ps(n.cy + l));
+    const __m128 d2 = _mm_sub_ps(y2, _mm_load_ps(n.cz + l));
+    const __m128 h0 = _mm_load_ps(n.hx + l), h1 = _mm_load_ps(n.hy + l), h2 = _mm_load_ps(n.hz + l);
+    const __m128 a0 = _mm_andnot_ps(sign, d0), a1 = _mm_andnot_ps(sign, d1), a2 = _mm_andnot_ps(sign, d2);
+    const __m128 o0 = _mm_max_ps(_mm_sub_ps(a0, h0), zero);
+    const __m128 o1 = _mm_max_ps(_mm_sub_ps(a1, h1), zero);
+    const __m128 o2 = _mm_max_ps(_mm_sub_ps(a2, h2), zero);
+    const __m128 dist =
+        _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(o0, o0), _mm_mul_ps(o1, o1)), _mm_mul_ps(o2, o2)));
+    const __m128 scale = _mm_add_ps(_mm_add_ps(qs, _mm_add_ps(_mm_add_ps(a0, a1), a2)), _mm_add_ps(_mm_add_ps(h0, h1), h2));
+    _mm_storeu_ps(out + l,
+                  _mm_sub_ps(_mm_mul_ps(dist, _mm_set1_ps(1 - 4e-6f)), _mm_mul_ps(scale, _mm_set1_ps(4e-6f))));
+  }
 #else
   float y[3];
   for (int r = 0; r < 3; ++r) y[r] = n.a[0][r] * q[0] + n.a[1][r] * q[1] + n.a[2][r] * q[2];
-  for (int k = 0; k < 4; ++k) {
+  for (int k = 0; k < kLanes; ++k) {
     const float c[3] = {n.cx[k], n.cy[k], n.cz[k]}, h[3] = {n.hx[k], n.hy[k], n.hz[k]};
     float s = 0, scale = q_scale;
     for (int r = 0; r < 3; ++r) {
