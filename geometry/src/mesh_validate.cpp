@@ -103,10 +103,12 @@ std::size_t count_non_manifold_vertices(const TriangleMesh& mesh) {
 }
 
 // A CGAL Surface_mesh of the triangles; non-manifold or misoriented soups are first made
-// orientable by CGAL (orient_polygon_soup duplicates the offending vertices).
+// orientable by CGAL (orient_polygon_soup duplicates the offending vertices). `oriented`: the
+// edge and fan counts already show a manifold, consistently oriented soup, so CGAL's own check
+// (a set of every edge: a quarter of validation on large meshes) is skipped.
 // kept[i] is the index in `mesh` of the surface mesh's face i (faces with a repeated vertex are
 // left out).
-SurfaceMesh to_surface_mesh(const TriangleMesh& mesh, std::vector<int>& kept) {
+SurfaceMesh to_surface_mesh(const TriangleMesh& mesh, bool oriented, std::vector<int>& kept) {
   std::vector<Point> points;
   points.reserve(mesh.vertices.size());
   for (const auto& v : mesh.vertices) points.emplace_back(v.x(), v.y(), v.z());
@@ -120,7 +122,9 @@ SurfaceMesh to_surface_mesh(const TriangleMesh& mesh, std::vector<int>& kept) {
       kept.push_back(static_cast<int>(i));
     }
   }
-  if (!PMP::is_polygon_soup_a_polygon_mesh(polygons)) PMP::orient_polygon_soup(points, polygons);
+  const bool all_kept = kept.size() == mesh.faces.size();
+  if (!(oriented && all_kept) && !PMP::is_polygon_soup_a_polygon_mesh(polygons))
+    PMP::orient_polygon_soup(points, polygons);
   SurfaceMesh sm;
   PMP::polygon_soup_to_polygon_mesh(points, polygons, sm);
   return sm;
@@ -153,7 +157,8 @@ MeshReport validate_mesh(const TriangleMesh& mesh) {
   }
 
   std::vector<int> kept;
-  SurfaceMesh sm = to_surface_mesh(mesh, kept);
+  const bool oriented = r.manifold() && r.misoriented_edges == 0;
+  SurfaceMesh sm = to_surface_mesh(mesh, oriented, kept);
   {
     auto component = sm.add_property_map<SurfaceMesh::Face_index, std::size_t>("f:component", 0).first;
     r.components = PMP::connected_components(sm, component);
