@@ -106,18 +106,19 @@ void MeshProjector::Impl::build_grid() {
   grid_face.assign(n, 0);
   tbb::parallel_for(tbb::blocked_range<int>(0, n, 64), [&](const tbb::blocked_range<int>& r) {
     std::vector<detail::Candidate> near;
+    int previous = 0;  // the last cell's answer: a neighbour's nearest face bounds this cell's search tightly
     for (int i = r.begin(); i != r.end(); ++i) {
       const int ix = i % grid_dims[0], iy = (i / grid_dims[0]) % grid_dims[1], iz = i / (grid_dims[0] * grid_dims[1]);
       const Vec3 c = grid_lo + Vec3(ix + 0.5, iy + 0.5, iz + 0.5).cwiseProduct(grid_cell);
-      const auto start = evaluate(c, 0);
+      const auto start = evaluate(c, previous);
       near.clear();
       near.push_back(start);
       search(c, std::sqrt(start.d2), near);
       int best = near.front().face;
       double bd = near.front().d2;
       for (const auto& k : near)
-        if (k.d2 < bd) bd = k.d2, best = k.face;
-      grid_face[i] = best;
+        if (k.d2 < bd || (k.d2 == bd && k.face < best)) bd = k.d2, best = k.face;  // deterministic whatever the start
+      grid_face[i] = previous = best;
     }
   });
 }
