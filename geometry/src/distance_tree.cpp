@@ -207,17 +207,17 @@ void fit_wide_node(WideNode& node, const std::vector<int>& kids, int parent, con
   fill_lanes(node, best, lanes, fitting.pad);
 }
 
-// The binary nodes that become the lanes of each wide node, and the binary node it collapses.
+// What a wide node is made of: the binary node it collapses and the binary nodes of its lanes.
 struct WideLayout {
-  std::vector<int> parent;              // per wide node: its binary node
-  std::vector<std::vector<int>> lanes;  // per wide node: the binary nodes of its lanes
+  int binary = -1;
+  std::vector<int> lanes;
 };
 
 // Collapses the binary subtree at b into wide node `w` (topology only; the boxes are fitted
 // afterwards, in parallel): the children are the binary node's descendants obtained by
 // repeatedly opening the inner child with the largest box, up to kLanes.
 void collapse(const BinaryTree& bin, const std::vector<NodeFrame>& node_frames, int b, int w, DistanceTree& out,
-              WideLayout& layout) {
+              std::vector<WideLayout>& layout) {
   std::vector<int> kids{bin.nodes[b].child, bin.nodes[b].child + 1};
   while (kids.size() < static_cast<std::size_t>(kLanes)) {
     int open = -1;
@@ -244,12 +244,10 @@ void collapse(const BinaryTree& bin, const std::vector<NodeFrame>& node_frames, 
   for (const auto& [k, c] : inner) {
     node.child[k] = static_cast<int>(out.nodes.size());
     out.nodes.emplace_back();
-    layout.parent.push_back(-1);
-    layout.lanes.emplace_back();
+    layout.emplace_back();
   }
   out.nodes[w] = node;
-  layout.parent[w] = b;
-  layout.lanes[w] = std::move(kids);
+  layout[w] = {b, std::move(kids)};
   for (const auto& [k, c] : inner) collapse(bin, node_frames, c, out.nodes[w].child[k], out, layout);
 }
 
@@ -350,13 +348,13 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
     for (int k = 0; k < kLanes; ++k) tree.nodes[0].child[k] = ~(0 << 3 | static_cast<int>(nf));
   } else {
     tree.nodes.reserve(bin.nodes.size() / 2 + 1);
-    WideLayout layout{{-1}, {{}}};
+    std::vector<WideLayout> layout(1);  // parallel to tree.nodes
     collapse(bin, node_frames, 0, 0, tree, layout);
     // Fitting the boxes (each candidate frame against every lane's vertices) is most of the
     // build; the nodes are independent.
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tree.nodes.size(), 8), [&](const auto& r) {
       for (std::size_t i = r.begin(); i != r.end(); ++i)
-        fit_wide_node(tree.nodes[i], layout.lanes[i], layout.parent[i], bin, node_frames, fitting);
+        fit_wide_node(tree.nodes[i], layout[i].lanes, layout[i].binary, bin, node_frames, fitting);
     });
   }
   // Leaf lanes carry first face << 3 | count until here; they now point at their LeafBlock.
