@@ -198,13 +198,14 @@ void fit_wide_node(WideNode& node, const std::vector<int>& kids, int parent, con
   std::vector<const float*> frames{node_frames[parent].axes};
   for (int kid : kids) frames.push_back(node_frames[kid].axes);
   frames.push_back(kWorld);
-  const float* best = kWorld;
+  WideNode best = node;
   double best_volume = std::numeric_limits<double>::infinity();
   for (const float* f : frames) {
-    const double v = fill_lanes(node, f, lanes, fitting.pad);
-    if (v < best_volume) best_volume = v, best = f;
+    WideNode trial = node;
+    const double v = fill_lanes(trial, f, lanes, fitting.pad);
+    if (v < best_volume) best_volume = v, best = trial;
   }
-  fill_lanes(node, best, lanes, fitting.pad);
+  node = best;
 }
 
 // What a wide node is made of: the binary node it collapses and the binary nodes of its lanes.
