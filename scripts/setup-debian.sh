@@ -3,8 +3,10 @@
 # does nothing when everything is present. STRATA_BENCH_DEPS=1 adds the packages
 # that only the benchmarks' comparisons need (Open3D, KDL).
 set -euo pipefail
+# libcgal-demo ships CGAL's mesh data set (/usr/share/doc/libcgal-dev/data.tar.gz), which the
+# tests and benchmarks read; libcgal-dev alone does not have it.
 packages=(cmake g++ make pkg-config git
-  libcgal-dev libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libembree-dev libtbb-dev
+  libcgal-dev libcgal-demo libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libembree-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libqhull-dev
   gnuplot-nox)
 if [ "${STRATA_BENCH_DEPS:-0}" = 1 ]; then
