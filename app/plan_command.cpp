@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -71,7 +72,8 @@ void run_plan(const PlanOptions& o) {
   validate_request(request);
 
   StagedDirectory dir(o.out);  // checked before the work, so a bad --out fails fast
-  const Plan plan = plan_manipulation(*object, hand, request);
+  Plan plan = plan_manipulation(*object, hand, request);
+  plan.object_spec = is_analytic_spec(o.object) ? o.object : std::filesystem::absolute(o.object).string();
   const auto t0 = std::chrono::steady_clock::now();
   const Trajectory trajectory = realise(plan, *object, hand, request.dt);
   const double realise_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

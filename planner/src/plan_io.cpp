@@ -48,6 +48,8 @@ void write_plan_json(std::ostream& out, const Plan& plan, const Trajectory* traj
   const PlanRequest& r = plan.request;
   json inputs = {
       {"object", plan.object_name},
+      {"object_spec", plan.object_spec},
+      {"fit", {{"scale", plan.fit_scale}, {"center", vec(plan.fit_center)}}},
       {"hand", plan.hand_name},
       {"fingers", plan.fingers},
       {"axis", vec(r.axis)},

@@ -13,6 +13,7 @@
 #include "strata/fictitious/fictitious_system.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/planner/grasp_quality.hpp"
+#include "strata/planner/object_scaling.hpp"
 #include "strata/planner/palm_flows.hpp"
 
 namespace strata {
@@ -264,6 +265,10 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
   Plan plan;
   plan.request = request;
   plan.object_name = object.name();
+  if (const auto* scaled = dynamic_cast<const ScaledObject*>(&object)) {
+    plan.fit_scale = scaled->scale();
+    plan.fit_center = scaled->center();
+  }
   plan.hand_name = hand.name;
   plan.fingers = n;
   plan.initial_rotation = Mat3::Identity();

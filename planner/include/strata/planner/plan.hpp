@@ -62,6 +62,13 @@ struct PlanSummary {
 struct Plan {
   PlanRequest request;
   std::string object_name, hand_name;
+  /// How the object was made, for tools that rebuild it from plan.json (the viewer): the
+  /// object SPEC (`make_object`; a mesh file as an absolute path), "" when the caller did not say.
+  std::string object_spec;
+  /// How a mesh was fitted to the hand: a vertex v sits at fit_scale * (v - fit_center) in the
+  /// object frame (scale 1, centre 0 for an object that was not fitted).
+  double fit_scale = 1;
+  Vec3 fit_center = Vec3::Zero();
   int fingers = 0;
   Eigen::VectorXd initial_state;            ///< x at t = 0 (6 + 3N)
   Mat3 initial_rotation = Mat3::Identity(); ///< R_o at t = 0
