@@ -65,10 +65,7 @@ void run_plan(const PlanOptions& o) {
   if (o.fit == "on" || (o.fit == "auto" && !is_analytic_spec(o.object))) object = fit_to_egg(std::move(object));
   else if (o.fit != "auto" && o.fit != "off") throw Error("--fit must be 'auto', 'on' or 'off'");
 
-  // Default lift height: the paper-sized 0.2, or a tenth of a thin mesh shell,
-  // so that `strata plan --object mesh.off` works without tuning.
-  request.lift_height = o.height_given ? o.height
-                                      : std::min(PlanRequest{}.lift_height, 0.1 * object->reach(ProjectionMode::smooth).outside);
+  request.lift_height = o.height_given ? o.height : default_lift_height(*object);
   validate_request(request);
 
   StagedDirectory dir(o.out);  // checked before the work, so a bad --out fails fast
@@ -115,7 +112,7 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--axis", o->axis, "rotation axis X,Y,Z (palm frame)")->capture_default_str();
   cmd->add_option("--angle", o->angle_deg, "rotation angle in degrees")->capture_default_str();
   cmd->add_option("--translate", o->translate, "object translation X,Y,Z")->capture_default_str();
-  cmd->add_option("--height", o->height, "lift height h of relocating fingertips (default: 0.2, or a tenth of a mesh's smooth shell if thinner)");
+  cmd->add_option("--height", o->height, "lift height h of relocating fingertips (default: 0.2, or 2 % of the object's bounding-box diagonal if more)");
   cmd->add_option("--friction", o->friction, "Coulomb friction coefficient mu (> 0)")->capture_default_str();
   cmd->add_option("--dt", o->dt, "sampling period of trajectory.csv (s)")->capture_default_str();
   cmd->add_option("--timing", o->cubic_or_quintic, "time scaling of every flow: quintic | cubic")->capture_default_str();

@@ -37,6 +37,22 @@ FingerFrames joint_frames(const Finger& f, const JointVec& q) {
   return out;
 }
 
+FingerLinks finger_links(const Finger& f, const JointVec& q) {
+  // The closed form of joint_frames' origins (FK in the base frame, then to the palm): the
+  // collision checks call this for every sample, so no Isometry products.
+  const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
+  const double c2 = std::cos(q[1]), s2 = std::sin(q[1]);
+  const double c23 = std::cos(q[1] + q[2]), s23 = std::sin(q[1] + q[2]);
+  const double r3 = f.l1 * c2, r4 = r3 + f.l2 * c23;
+  const double z3 = f.l0 - f.l1 * s2, z4 = z3 - f.l2 * s23;
+  FingerLinks out;
+  out.points[0] = f.base_position;
+  out.points[1] = f.base_position + f.base_rotation * Eigen::Vector3d(0, 0, f.l0);
+  out.points[2] = f.base_position + f.base_rotation * Eigen::Vector3d(r3 * c1, r3 * s1, z3);
+  out.points[3] = f.base_position + f.base_rotation * Eigen::Vector3d(r4 * c1, r4 * s1, z4);
+  return out;
+}
+
 Eigen::Matrix3d fingertip_jacobian(const Finger& f, const JointVec& q) {
   const double c1 = std::cos(q[0]), s1 = std::sin(q[0]);
   const double c2 = std::cos(q[1]), s2 = std::sin(q[1]);
@@ -70,6 +86,12 @@ void validate_finger(const Finger& f) {
   require(finite(f.l2) && f.l2 > 0, who + "l2 must be finite and > 0, got " + std::to_string(f.l2));
   require(finite(f.tip_radius) && f.tip_radius >= 0,
           who + "tip_radius must be finite and >= 0, got " + std::to_string(f.tip_radius));
+  require(finite(f.link_radius) && f.link_radius >= 0,
+          who + "link_radius must be finite and >= 0, got " + std::to_string(f.link_radius));
+  require(f.link_radius <= f.tip_radius,
+          who + "link_radius " + std::to_string(f.link_radius) + " exceeds tip_radius " + std::to_string(f.tip_radius) +
+              ": the last link's capsule would pass through the surface at every contact; make the fingertip at "
+              "least as wide as the link");
   const double two_pi = 2 * 3.14159265358979323846;
   for (int j = 0; j < 3; ++j) {
     std::ostringstream s;

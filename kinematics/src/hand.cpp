@@ -101,7 +101,7 @@ Eigen::Matrix3d rotation(const Ctx& c, const json& j, const std::string& path) {
 
 Finger finger(const Ctx& c, const json& j, const std::string& path, int index) {
   object_at(c, j, path);
-  check_keys(c, j, path, {"name", "base", "links", "limits_deg", "home_deg", "tip_radius"});
+  check_keys(c, j, path, {"name", "base", "links", "limits_deg", "home_deg", "tip_radius", "link_radius"});
   Finger f;
   if (j.contains("name")) {
     if (!j["name"].is_string()) c.fail(path + ".name", "expected a string, got " + type_name(j["name"]));
@@ -151,6 +151,11 @@ Finger finger(const Ctx& c, const json& j, const std::string& path, int index) {
   }
   f.tip_radius = j.contains("tip_radius") ? number(c, j["tip_radius"], path + ".tip_radius") : 0.0;
   if (f.tip_radius < 0) c.fail(path + ".tip_radius", "expected a radius >= 0, got " + fmt(f.tip_radius));
+  f.link_radius = j.contains("link_radius") ? number(c, j["link_radius"], path + ".link_radius") : 0.0;
+  if (f.link_radius < 0) c.fail(path + ".link_radius", "expected a radius >= 0, got " + fmt(f.link_radius));
+  if (f.link_radius > f.tip_radius)
+    c.fail(path + ".link_radius", "expected at most tip_radius (" + fmt(f.tip_radius) + "), got " + fmt(f.link_radius) +
+                                      ": a link wider than the fingertip would pass through the surface at every contact");
   validate_finger(f);  // backstop: the checks above should already have caught everything
   return f;
 }

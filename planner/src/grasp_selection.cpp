@@ -85,7 +85,8 @@ CandidateScore score_candidate(const PlannerContext& ctx, int finger, const Join
   const Vec3 x = candidate.point + f.tip_radius * candidate.normal;
   const Vec3 xl = x + ctx.request.lift_height * candidate.normal;
   double m0 = 0;
-  if (!ik_step(f, poses[0].apply(x), q_ref, margin, s.q0, m0, kInf)) {
+  if (!ik_step(f, poses[0].apply(x), q_ref, margin, s.q0, m0, kInf) ||
+      !ctx.clears_object(finger, poses[0], s.q0, 0.0, -1.0)) {
     s.room = -1;
     return s;
   }
@@ -93,12 +94,15 @@ CandidateScore score_candidate(const PlannerContext& ctx, int finger, const Join
   s.room = 1;
   s.margin = m0;
   JointVec qk = s.q0;
+  ClearanceTracker clearance(ctx, finger);
   const std::size_t end = std::min(poses.size(), static_cast<std::size_t>(std::max(cap, 1)));
   for (std::size_t k = 1; k < end; ++k) {
     JointVec qn;
     double m = 0;
     if (!ik_step(f, poses[k].apply(x), qk, margin, qn, m)) break;
     if (!liftable(f, poses[k].apply(xl), qn, margin)) break;
+    // The links clear the object here and (spread) on the way from the previous pose.
+    if (!clearance.step(poses[k], qn, sample_spread(poses[k - 1], poses[k], qk, qn))) break;
     qk = qn;
     s.margin = std::min(s.margin, m);
     ++s.room;
@@ -224,11 +228,26 @@ class LazyCandidates {
 
 }  // namespace
 
+// The z at which the fingertip centre lifted from `from` is lift_height (plus its radius) away
+// from the object: lift_height itself where lift(u, v, z) moves along the true normal (analytic
+// surfaces), more where a mesh's smooth lift moves along interpolated vertex normals.
+double lift_to_height(const PlannerContext& ctx, int finger, const Vec2& from) {
+  const double h = ctx.request.lift_height, rho = ctx.hand.fingers[static_cast<std::size_t>(finger)].tip_radius;
+  double z = h;
+  for (int k = 0; k < 4; ++k) {
+    const double d = ctx.object.project(ctx.tip(finger, from, z), ProjectionMode::closest).coords.z - rho;
+    if (!(d > 0) || d >= h * (1 - 1e-9)) break;
+    z = std::min(2 * h, z * (h / d) * (1 + 1e-6));
+  }
+  return z;
+}
+
 RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
-                                     const Vec2& from, const Vec2& to_in) {
+                                     const Vec2& from, const Vec2& to_in, const std::vector<JointVec>* others) {
   const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(finger)];
   // A free finger carries no load: its path only needs half the margin (but stays inside the limits).
-  const double h = ctx.request.lift_height, margin = 0.5 * ctx.request.joint_margin;
+  const double margin = 0.5 * ctx.request.joint_margin;
+  const double h = lift_to_height(ctx, finger, from);
   Vec2 to = to_in;
   if (ctx.domain.v_periodic) {  // go the shortest way round in v
     const double period = ctx.domain.v_max - ctx.domain.v_min;
@@ -284,12 +303,28 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
       at = corners[k];
     }
     for (int k = 0; k < nz; ++k) tips.push_back(ctx.tip(finger, to, h * (1.0 - double(k + 1) / nz)));
+    // The tip centre keeps half the lift height (plus its radius) from the object on the chart
+    // legs; the lift and put-down (the first and last nz targets) leave and reach the surface.
+    const int legs_end = static_cast<int>(tips.size()) - nz;
+    auto accept = [&](int k, const JointVec& q_prev, const JointVec& q_new) {
+      const double tip_gap = (k >= nz - 1 && k < legs_end) ? 0.5 * h : -1.0;
+      if (!ctx.clears_object(finger, pose, q_new, (q_new - q_prev).cwiseAbs().sum(),
+                             tip_gap < 0 ? tip_gap : 0.5 * ctx.request.lift_height))
+        return false;
+      if (others == nullptr) return true;
+      const double motion = (q_new - q_prev).cwiseAbs().sum() * (f.l0 + f.l1 + f.l2);
+      for (int j = 0; j < ctx.fingers; ++j)
+        if (j != finger && !ctx.clears_finger(finger, q_new, j, (*others)[static_cast<std::size_t>(j)], motion))
+          return false;
+      return true;
+    };
     const Track t = follow(f, q_start, static_cast<int>(tips.size()),
-                           [&](int k) { return pose.apply(tips[static_cast<std::size_t>(k)]); }, margin);
+                           [&](int k) { return pose.apply(tips[static_cast<std::size_t>(k)]); }, margin, accept);
     if (t.ok && (!best.ok || t.min_margin > best.min_margin)) {
       best.ok = true;
       best.u_first = corners.front().y() == from.y();
       best.min_margin = t.min_margin;
+      best.height = h;
       best.q_end = t.q;
       best.corners = corners;
       best.stretch = stretch;
@@ -584,6 +619,8 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
       const std::size_t c = static_cast<std::size_t>(order[k]);
       if (!decided(lazy[c], threshold)) prepare(k, k + kBlock, threshold, high);  // high >= threshold
       if (!member(lazy[c], threshold)) continue;
+      // A relocation must move the finger (not lift it and put it down where it was).
+      if ((ctx.candidates[c].point - contacts[fi].point).norm() < ctx.min_relocation) continue;
       if (++tried > max_tries) break;
       if (pass.keep_relocatable) {
         if (relocatable[c] < 0) {
@@ -606,7 +643,7 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
           screen = ctx.epsilon(rest, help_edges) >= ctx.request.min_epsilon;
         }
         if (screen) {
-          paths[c] = check_relocation_path(ctx, finger, pose, q_now, contacts[fi].uv, cand.uv);
+          paths[c] = check_relocation_path(ctx, finger, pose, q_now, contacts[fi].uv, cand.uv, &q);
           path_ok[c] = paths[c].ok ? 1 : 0;
         }
       }

@@ -28,6 +28,10 @@ struct RelocationPath {
   bool u_first = true;
   Vec2 to = Vec2::Zero();  ///< destination with v unwrapped next to the start (shortest way round)
   double min_margin = 0;
+  /// The z the fingertip lifts to: the request's lift height h, raised where the lift is not
+  /// along the true normal (a mesh's interpolated normals) so that the tip really is h away
+  /// from the object at the top of the lift.
+  double height = 0;
   JointVec q_end = JointVec::Zero();
   /// Points at height h the fingertip goes through after lifting, in order (the last is `to`),
   /// each differing from the previous one in u or in v only: {corner, to} for the L-shaped
@@ -38,8 +42,10 @@ struct RelocationPath {
 };
 
 /// Checks the relocation of finger from `from` to `to` at pose (object still), starting at q_start.
+/// With `others` (every finger's joints, the object still), the path also keeps clear of the
+/// other fingers (PlannerContext::clears_finger).
 RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
-                                     const Vec2& from, const Vec2& to);
+                                     const Vec2& from, const Vec2& to, const std::vector<JointVec>* others = nullptr);
 
 /// Step 1: initial contacts and joints. poses[0] is the initial pose, then the first motion.
 /// Explicit contacts that are unusable throw strata::Error; a search that finds no grasp whose

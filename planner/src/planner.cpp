@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <sstream>
 
 #include "grasp_selection.hpp"
 #include "planner_context.hpp"
@@ -128,32 +129,69 @@ StepCheck check_step(const PlannerContext& ctx, const Pose& start, const std::ve
   detail::append_flow_poses(start, flows, poses, &flow_end);
   StepCheck c;
   c.q_after.assign(flows.size(), q);
+  // Joints of every finger at every pose (for the finger-finger checks), and how far each got.
+  std::vector<std::vector<JointVec>> q_at(static_cast<std::size_t>(ctx.fingers), std::vector<JointVec>(poses.size()));
+  std::vector<std::size_t> reached(static_cast<std::size_t>(ctx.fingers), 0);
   for (int i = 0; i < ctx.fingers; ++i) {
     const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(i)];
     const SurfaceSample& s = contacts[static_cast<std::size_t>(i)];
     const Vec3 x = s.point + f.tip_radius * s.normal;
     JointVec qi = q[static_cast<std::size_t>(i)];
     std::size_t flow = 0;
+    detail::ClearanceTracker clearance(ctx, i);
     for (std::size_t k = 0; k < poses.size(); ++k) {
       JointVec qn;
       double m = 0;
       const Vec3 xl = x + ctx.request.lift_height * s.normal;
+      const Pose& before = k == 0 ? start : poses[k - 1];
       if (!detail::ik_step(f, poses[k].apply(x), qi, ctx.request.joint_margin, qn, m) ||
-          !detail::liftable(f, poses[k].apply(xl), qn, ctx.request.joint_margin)) {
+          !detail::liftable(f, poses[k].apply(xl), qn, ctx.request.joint_margin) ||
+          !clearance.step(poses[k], qn, detail::sample_spread(before, poses[k], qi, qn))) {
         c.ok = false;
         c.failing.emplace_back(static_cast<int>(k), i);
         break;
       }
+      q_at[static_cast<std::size_t>(i)][k] = qn;
+      reached[static_cast<std::size_t>(i)] = k + 1;
       qi = qn;
       c.min_margin = std::min(c.min_margin, m);
       while (flow < flow_end.size() && static_cast<int>(k) == flow_end[flow]) c.q_after[flow++][static_cast<std::size_t>(i)] = qi;
     }
   }
+  // No two fingers touch: at each pose both reached, with room for their motion since the
+  // previous pose (|dq|_1 times the finger's length bounds how far any of its points moved).
+  for (std::size_t k = 0; k < poses.size(); ++k)
+    for (int i = 0; i < ctx.fingers; ++i)
+      for (int j = i + 1; j < ctx.fingers; ++j) {
+        const std::size_t a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+        if (reached[a] <= k || reached[b] <= k) continue;
+        auto motion = [&](std::size_t f) {
+          const Finger& fi = ctx.hand.fingers[f];
+          const JointVec& prev = k == 0 ? q[f] : q_at[f][k - 1];
+          return (q_at[f][k] - prev).cwiseAbs().sum() * (fi.l0 + fi.l1 + fi.l2);
+        };
+        if (!ctx.clears_finger(i, q_at[a][k], j, q_at[b][k], motion(a) + motion(b))) {
+          c.ok = false;
+          c.failing.emplace_back(static_cast<int>(k), i);
+          c.failing.emplace_back(static_cast<int>(k), j);
+          reached[a] = reached[b] = k;
+        }
+      }
+  // Earliest failure first, each finger once.
   std::sort(c.failing.begin(), c.failing.end());
+  std::vector<std::pair<int, int>> first;
+  for (const auto& fl : c.failing)
+    if (std::none_of(first.begin(), first.end(), [&](const auto& g) { return g.second == fl.second; }))
+      first.push_back(fl);
+  c.failing = std::move(first);
   return c;
 }
 
 }  // namespace
+
+double default_lift_height(const Object& object) {
+  return std::max(PlanRequest{}.lift_height, 0.02 * object.bounds().diagonal());
+}
 
 double grasp_epsilon(const Object& object, const std::vector<Vec2>& contacts, const PlanRequest& request) {
   require(object.has_chart(), "object '" + object.name() + "' has no (u, v) chart");
@@ -178,13 +216,27 @@ void check_inputs(const Object& object, const Hand& hand, const PlanRequest& req
   validate_hand(hand);
   require(object.has_chart(), "object '" + object.name() +
                                   "' has no (u, v) chart; the planner moves fingers in chart coordinates");
-  double r_max = 0;
-  for (const Finger& f : hand.fingers) r_max = std::max(r_max, f.tip_radius);
-  const Reach reach = object.reach(ProjectionMode::smooth);
-  require(request.lift_height + r_max < reach.outside,
-          "lift height h = " + std::to_string(request.lift_height) + " (plus tip radius " + std::to_string(r_max) +
-              ") must be below the object's outside reach " + std::to_string(reach.outside) +
-              ", where lifting along the normal stays invertible");
+  // No bound from the smooth shell's reach: a lifted fingertip follows lift(u, v, z) at any
+  // height, and its clearance is checked with exact distances (collision.hpp), not assumed.
+}
+
+// Algorithm 1 step 3 before any search: Goodwine's test (Theorem 1) on the strata the hand can
+// use, the bottom and every stratum with one finger away that still holds the object (>= 3
+// contacts). "" if they span the state space (every finger can be relocated), else why not.
+std::string relocation_verdict(const Hand& hand) {
+  const int n = hand.size();
+  const FictitiousSystem fsys(n);
+  std::vector<Stratum> usable{Stratum::bottom(n)}, lacking;
+  for (const Stratum& st : one_free_strata(n)) (st.admissible() ? usable : lacking).push_back(st);
+  const auto result = fsys.controllability(usable, Eigen::VectorXd::Zero(fsys.layout().dim()), false, 2);
+  if (result.controllable) return "";
+  std::string names;
+  for (const Stratum& st : lacking) names += (names.empty() ? "" : ", ") + st.label();
+  return "hand '" + hand.name + "' has " + std::to_string(n) + " fingers and cannot relocate one: with a finger away " +
+         "only " + std::to_string(n - 1) + " hold the object (at least " + std::to_string(kMinContacts) +
+         " must), so it lacks the strata " + names + " and the stratified controllability test fails (rank " +
+         std::to_string(result.rank) + " of " + std::to_string(result.dim) +
+         "); only motions its fingers can follow without relocating are possible";
 }
 
 double step_fraction(const PlanRequest& r) {
@@ -253,6 +305,33 @@ namespace {
 struct GoalNotReachable : detail::CandidateFailure {
   using CandidateFailure::CandidateFailure;
 };
+
+// Why the motion cannot go on, in the user's terms: how far it got, which finger cannot follow
+// the next step from which pose, and what blocks it.
+std::string stuck_message(const PlannerContext& ctx, const PlanBuilder& b, const StepCheck& chk, double remaining) {
+  const PlanRequest& r = ctx.request;
+  std::ostringstream m;
+  m.precision(3);
+  m << "goal not reachable: after " << (1 - remaining) * 100 << "% of the motion";
+  const std::string verdict = relocation_verdict(ctx.hand);
+  if (!verdict.empty()) return m.str() + " the fingers cannot follow any further, and " + verdict;
+  const Eigen::AngleAxisd turned(b.R);
+  m << " (object turned " << turned.angle() * 180 / 3.14159265358979323846 << " deg";
+  if (b.x.head<3>().norm() > 0) m << ", moved " << b.x.head<3>().norm();
+  m << ")";
+  if (!chk.failing.empty()) {
+    const int i = chk.failing.front().second;
+    m << " finger " << i + 1 << " (" << ctx.hand.fingers[static_cast<std::size_t>(i)].name
+      << ") cannot follow the next local step, and no relocation found a new contact it can hold with joint margin "
+      << r.joint_margin << " rad, links clear of the object and of the other fingers, lift height " << r.lift_height
+      << ", and a force-closure grasp (mu " << r.friction << ") while it is away";
+  } else {
+    m << " no relocation lets every finger follow the next local step";
+  }
+  m << "; try a larger friction coefficient, a smaller joint margin or lift height";
+  if (r.translation.norm() > 0) m << ", or a smaller translation";
+  return m.str();
+}
 
 // Steps 1-6 with one candidate source and one relocation policy (PlannerContext::keep_relocatable).
 Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& request, detail::CandidateSource source,
@@ -364,7 +443,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
           // Moving-off flow z_i: 0 -> h, moving-on flows u_i, v_i at height h, z_i: h -> 0.
           const std::vector<int> holding = all_but(n, i);
           const Vec2 from = rel.from;
-          const double h = r.lift_height;
+          const double h = choice->path.height;
           // Joints at each flow's end: IK branch closest to the previous flow's end (the path
           // check followed the same path densely, so this is the continuous branch).
           auto joints_at = [&](const Vec2& uv, double z) {
@@ -416,13 +495,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
     if (relocated && ++stalls <= 2) continue;
     stalls = 0;
     f /= 2;
-    if (f < f_min) {
-      const double done = (1 - remaining) * 100;
-      throw GoalNotReachable("goal not reachable: after " + std::to_string(done) + "% of the motion no relocation lets every "
-                  "finger follow the next local step inside its joint limits (margin " +
-                  std::to_string(r.joint_margin) + " rad) while the grasps stay force closure; try a smaller "
-                  "translation, a smaller joint margin or a larger friction coefficient");
-    }
+    if (f < f_min) throw GoalNotReachable(stuck_message(ctx, b, chk, remaining));
   }
 
   plan.final_state = b.x;

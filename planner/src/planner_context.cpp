@@ -7,6 +7,7 @@
 #include <tbb/parallel_for.h>
 
 #include "strata/geometry/error.hpp"
+#include "strata/planner/collision.hpp"
 #include "strata/planner/grasp_quality.hpp"
 
 namespace strata::detail {
@@ -84,6 +85,10 @@ PlannerContext::PlannerContext(const Object& o, const Hand& h, const PlanRequest
   const Box3 b = o.bounds();
   torque_scale = 0.5 * (b.hi - b.lo).maxCoeff();
   require(std::isfinite(torque_scale) && torque_scale > 0, "object '" + o.name() + "' has empty bounds");
+  diagonal = b.diagonal();
+  clearance_tolerance = kClearanceTolerance * diagonal;
+  min_relocation = kMinRelocation * diagonal;
+  finger_gap = kFingerGap * diagonal;
   chart_span = std::max(domain.u_max - domain.u_min, domain.v_max - domain.v_min);
   if (source == CandidateSource::surface_spread) {
     candidates = surface_spread_samples(o, 1152);  // as many as the latitude/longitude grid
@@ -160,6 +165,22 @@ int PlannerContext::chart_samples(double delta) const {
   // number of samples per chart span on other charts.
   const double per_span = 2 * 3.141592653589793 / kAngleResolution;
   return std::max(2, static_cast<int>(std::ceil(std::abs(delta) / chart_span * per_span)));
+}
+
+bool PlannerContext::clears_object(int finger, const Pose& pose, const JointVec& q, double spread,
+                                   double tip_gap) const {
+  const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
+  return finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), spread, tip_gap, clearance_tolerance).clear;
+}
+
+bool PlannerContext::clears_finger(int i, const JointVec& q_i, int j, const JointVec& q_j, double motion) const {
+  const Finger& a = hand.fingers[static_cast<std::size_t>(i)];
+  const Finger& b = hand.fingers[static_cast<std::size_t>(j)];
+  return finger_separation(a, finger_links(a, q_i), b, finger_links(b, q_j)) >= finger_gap + motion;
+}
+
+double sample_spread(const Pose& a, const Pose& b, const JointVec& qa, const JointVec& qb) {
+  return rotation_distance(a.R, b.R) + (qa - qb).cwiseAbs().sum();
 }
 
 bool ik_step(const Finger& finger, const Vec3& target, const JointVec& q_prev, double margin, JointVec& q_out,

@@ -42,6 +42,17 @@ inline constexpr double kNegligibleFlow = 1e-13;
 inline constexpr double kMaxFreeTipSpeed = 4.0;
 /// Largest joint change (rad) between two planning samples: more means the IK switched branch.
 inline constexpr double kMaxJointJump = 0.5;
+/// Collision model, as fractions of the object's bounding-box diagonal (docs/planner.md):
+/// tolerance of the certified link clearance, smallest contact move of a relocation, and the
+/// gap kept between two fingers at planning samples.
+inline constexpr double kClearanceTolerance = 1e-4;
+inline constexpr double kMinRelocation = 0.01;
+inline constexpr double kFingerGap = 0.01;
+
+/// Motion bound between two planning samples of a finger whose tip is fixed on the object:
+/// the angle the object turned plus |dq|_1; a link point at chain distance s from the tip moves
+/// by at most that times s relative to the object.
+double sample_spread(const Pose& a, const Pose& b, const JointVec& qa, const JointVec& qb);
 
 /// Thrown when the candidates of one CandidateSource cannot start or finish the plan (no
 /// initial grasp, a finger that touches none of them, the motion stuck): another source may.
@@ -99,9 +110,53 @@ class PlannerContext {
   /// Number of IK samples for a chart move of |delta|.
   int chart_samples(double delta) const;
 
+  // Collision model (docs/planner.md, "Collision checks").
+  double diagonal = 1;             ///< the object's bounding-box diagonal
+  double clearance_tolerance = 0;  ///< segment_clearance tolerance: kClearanceTolerance * diagonal
+  double min_relocation = 0;       ///< a relocation moves its contact at least this far: kMinRelocation * diagonal
+  double finger_gap = 0;           ///< fingers stay this far apart at planning samples: kFingerGap * diagonal
+  /// True if finger i at joints q (object at pose) clears the object (finger_clearance):
+  /// `spread` widens the clearance away from the fingertip, by spread * (chain distance), to
+  /// cover the motion since the previous checked sample (its object rotation plus |dq|_1);
+  /// tip_gap < 0 for a fingertip on (or lifting straight off) the surface.
+  bool clears_object(int finger, const Pose& pose, const JointVec& q, double spread, double tip_gap) const;
+  /// True if finger i at q_i and finger j at q_j keep finger_gap + motion apart (palm frame).
+  bool clears_finger(int i, const JointVec& q_i, int j, const JointVec& q_j, double motion) const;
+
  private:
   mutable std::mutex epsilon_mutex_;
   mutable std::map<std::vector<double>, double> epsilon_cache_;
+};
+
+/// Motion budget (rad-equivalent spread, see sample_spread) a clearance check certifies ahead.
+inline constexpr double kClearanceBudget = 0.3;
+
+/// The collision checks of one contact finger along a tracked sequence of poses, with the same
+/// verdicts as a check at every pose (PlannerContext::clears_object with that pose's spread) but
+/// fewer checks: a pose is first checked with a wider clearance, kClearanceBudget * (chain
+/// distance) more, which then also certifies the next poses until their accumulated spread uses
+/// the budget up; only if that wider check fails is the pose checked as it is.
+class ClearanceTracker {
+ public:
+  ClearanceTracker(const PlannerContext& ctx, int finger) : ctx_(ctx), finger_(finger) {}
+  /// True if the finger clears the object at pose with joints q, `spread` after the previous pose.
+  bool step(const Pose& pose, const JointVec& q, double spread) {
+    if (spread <= budget_) {
+      budget_ -= spread;
+      return true;
+    }
+    if (ctx_.clears_object(finger_, pose, q, spread + kClearanceBudget, -1.0)) {
+      budget_ = kClearanceBudget;
+      return true;
+    }
+    budget_ = 0;
+    return ctx_.clears_object(finger_, pose, q, spread, -1.0);
+  }
+
+ private:
+  const PlannerContext& ctx_;
+  int finger_;
+  double budget_ = 0;
 };
 
 /// Result of following one finger along a sequence of targets.
@@ -121,16 +176,17 @@ bool ik_step(const Finger& finger, const Vec3& target, const JointVec& q_prev, d
 /// closest to q, no jump limit). A finger that could not lift could never be relocated.
 bool liftable(const Finger& finger, const Vec3& lifted_target, const JointVec& q, double margin);
 
-/// Follows finger from q_start through targets(k), k = 0..count-1 (palm frame).
-template <class Targets>
+/// Follows finger from q_start through targets(k), k = 0..count-1 (palm frame); accept(k, q_prev,
+/// q) may reject a step that the IK accepted (the collision checks).
+template <class Targets, class Accept>
 Track follow(const Finger& finger, const JointVec& q_start, int count, Targets&& targets, double margin,
-             double max_jump = kMaxJointJump) {
+             Accept&& accept, double max_jump = kMaxJointJump) {
   Track t;
   t.q = q_start;
   for (int k = 0; k < count; ++k) {
     JointVec q;
     double m = 0;
-    if (!ik_step(finger, targets(k), t.q, margin, q, m, max_jump)) {
+    if (!ik_step(finger, targets(k), t.q, margin, q, m, max_jump) || !accept(k, t.q, q)) {
       t.ok = false;
       return t;
     }

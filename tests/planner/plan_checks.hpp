@@ -99,8 +99,11 @@ inline InvariantMeasures check_plan_invariants(const Plan& p, const Trajectory& 
           EXPECT_EQ(f.u, tr.samples[k + 1].fingers[i].u);
           EXPECT_EQ(f.v, tr.samples[k + 1].fingers[i].v);
         }
-      } else {
-        m.height = std::max(m.height, std::abs(object.project(local, ProjectionMode::smooth).coords.z - f.z));
+      } else if (f.z + hand.fingers[i].tip_radius <= object.reach(ProjectionMode::smooth).outside) {
+        // Inside the smooth shell lift and project are inverse; above it the lift goes on along
+        // the shell's fibres and is not invertible (physical_checks.hpp checks the clearance there).
+        m.height = std::max(m.height, std::abs(object.project(local, ProjectionMode::smooth).coords.z -
+                                               (f.z + hand.fingers[i].tip_radius)));
       }
     }
     EXPECT_GE(contacts, 3);

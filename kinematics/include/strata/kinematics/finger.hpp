@@ -27,6 +27,16 @@ struct Finger {
   JointVec q_max = JointVec::Constant(3.14159265358979323846);   ///< upper joint limits (rad)
   JointVec q_home = JointVec::Zero();  ///< home configuration (rad), inside the limits
   double tip_radius = 0;  ///< fingertip sphere radius; FK gives its centre (contact = centre - radius * normal)
+  /// Radius of every link's capsule (collision model; 0: the links are their centre lines).
+  /// At most tip_radius when it is > 0: a capsule wider than the fingertip would pass through
+  /// the surface at every contact.
+  double link_radius = 0;
+};
+
+/// The finger's three links as palm-frame segments: base -> joint 2 (the l0 offset, a point
+/// when l0 = 0), joint 2 -> joint 3 (l1), joint 3 -> fingertip centre (l2).
+struct FingerLinks {
+  std::array<Eigen::Vector3d, 4> points;  ///< base, joint 2, joint 3, fingertip centre
 };
 
 /// Frames of a finger at q, all in the palm frame: after joint 1 (abduction), at joint 2
@@ -43,6 +53,9 @@ Eigen::Vector3d fingertip_in_base(const Finger& finger, const JointVec& q);
 
 /// The joint frames and the fingertip frame at q (palm frame).
 FingerFrames joint_frames(const Finger& finger, const JointVec& q);
+
+/// The link segments at q (palm frame).
+FingerLinks finger_links(const Finger& finger, const JointVec& q);
 
 /// Analytic 3x3 Jacobian d fingertip / d q in the palm frame.
 Eigen::Matrix3d fingertip_jacobian(const Finger& finger, const JointVec& q);

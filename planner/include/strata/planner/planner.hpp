@@ -20,6 +20,11 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
 /// finger force-closure. Throws strata::Error if no such grasp is found.
 std::vector<Vec2> choose_initial_grasp(const Object& object, const Hand& hand, const PlanRequest& request);
 
+/// The default lift height h of relocating fingertips on `object`: the paper's 0.2, or 2 % of
+/// the object's bounding-box diagonal when that is more (so a fingertip always visibly leaves
+/// the surface; fitted meshes have the egg's diagonal, where 0.2 is 4.7 % of it).
+double default_lift_height(const Object& object);
+
 /// Ferrari-Canny epsilon of contacts (u, v) on the object (object frame; pose-independent),
 /// with the request's friction and cone; torques scaled by the object's bounding radius.
 double grasp_epsilon(const Object& object, const std::vector<Vec2>& contacts, const PlanRequest& request);

@@ -1,0 +1,62 @@
+#pragma once
+// Collision checks of the real hand (issue 11: physically valid plans). A link is a capsule of
+// Finger::link_radius around its centre segment, the fingertip a sphere of Finger::tip_radius.
+// Distances to the object are the object's closest-mode signed distances (negative inside:
+// on meshes exactly the distance and side tests of `strata project`). Along a segment they
+// are certified with the distance function's 1-Lipschitz bound |d(p) - d(q)| <= |p - q|, so a
+// segment is decided everywhere on it, not at sample points. Conventions: docs/planner.md.
+#include <limits>
+
+#include "strata/geometry/object.hpp"
+#include "strata/kinematics/finger.hpp"
+
+namespace strata {
+
+/// Result of a clearance test of one segment.
+struct SegmentClearance {
+  /// True: every point of the segment has signed distance >= threshold - 2 * tolerance.
+  /// False: `point` has signed distance `distance` < threshold - tolerance (a real violation).
+  bool clear = true;
+  double distance = std::numeric_limits<double>::infinity();  ///< smallest signed distance evaluated
+  Vec3 point = Vec3::Zero();  ///< where (the frame of the inputs), the violation when !clear
+  int evaluations = 0;        ///< distance queries used
+};
+
+/// Decides whether the segment [a, b] (object frame) stays at signed distance >= threshold from
+/// the object, to within tolerance (> 0): bisection on intervals, an interval of half-length l
+/// whose midpoint has distance d is certified when d - l >= threshold - tolerance. The threshold
+/// may vary along the segment: threshold_a at a, threshold_b at b, affine in between (the
+/// planner widens it away from a fingertip to cover the motion between two checked samples).
+SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Vec3& b, double threshold_a,
+                                   double threshold_b, double tolerance);
+
+/// The same with one threshold along the whole segment.
+inline SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Vec3& b, double threshold,
+                                          double tolerance) {
+  return segment_clearance(object, a, b, threshold, threshold, tolerance);
+}
+
+/// Clearance of a whole finger against the object.
+struct FingerClearance {
+  bool clear = true;
+  int link = -1;              ///< first link found too close (0: base -> joint 2, 1: l1, 2: l2), 3: the fingertip
+  double distance = 0;        ///< its signed distance to the object at `point`
+  Vec3 point = Vec3::Zero();  ///< object frame
+};
+
+/// Checks finger's links (palm frame, object at pose p + R x) against the object: a link point at
+/// chain distance s from the fingertip centre must be at signed distance >= link_radius + spread * s,
+/// the fingertip centre at >= tip_radius + tip_gap (skipped when tip_gap < 0: a fingertip in
+/// contact sits on the surface by construction). Each to within `tolerance` (segment_clearance).
+FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3& R, const Finger& finger,
+                                 const FingerLinks& links, double spread, double tip_gap, double tolerance);
+
+/// Smallest distance between segments [a0, a1] and [b0, b1] (exact closed form, Ericson 5.1.9).
+double segment_distance(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1);
+
+/// Smallest distance between two fingers' collision models (capsules of the links and the
+/// fingertip spheres), negative when they overlap: min over link pairs of
+/// segment_distance - radii. Palm frame.
+double finger_separation(const Finger& a, const FingerLinks& la, const Finger& b, const FingerLinks& lb);
+
+}  // namespace strata
