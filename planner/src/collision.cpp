@@ -7,8 +7,20 @@
 
 namespace strata {
 
+FreeBall tangent_ball(const Object& object, const Vec3& c, double a0, double tolerance) {
+  const Vec3 n = object.project(c, ProjectionMode::closest).normal;
+  if (!n.allFinite() || !(a0 > 0)) return {};
+  double a = a0;
+  for (int k = 0; k < 12; ++k, a *= 0.5) {
+    const Vec3 centre = c + a * n;
+    const double d = object.project(centre, ProjectionMode::closest).coords.z;
+    if (d >= a - tolerance) return {centre, d};
+  }
+  return {};
+}
+
 SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Vec3& b, double threshold_a,
-                                   double threshold_b, double tolerance) {
+                                   double threshold_b, double tolerance, const FreeBall& ball) {
   require(tolerance > 0 && std::isfinite(tolerance), "segment_clearance: tolerance must be finite and > 0");
   SegmentClearance out;
   const double length = (b - a).norm();
@@ -29,6 +41,14 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
     const Vec3 m = a + tm * (b - a);
     const double lo_threshold = std::max(threshold_a + iv.t0 * (threshold_b - threshold_a),
                                          threshold_a + iv.t1 * (threshold_b - threshold_a));
+    if (ball.radius >= 0) {
+      // radius - |p - centre| - threshold is concave along the segment: its minimum over the
+      // interval is at an end.
+      auto slack = [&](double t) {
+        return ball.radius - (a + t * (b - a) - ball.centre).norm() - (threshold_a + t * (threshold_b - threshold_a));
+      };
+      if (slack(iv.t0) >= -tolerance && slack(iv.t1) >= -tolerance) continue;
+    }
     // A point outside the bounding box is at least its distance to the box from the object:
     // far links are decided without a projection.
     const double to_box = (m - m.cwiseMax(box.lo).cwiseMin(box.hi)).norm();
@@ -62,7 +82,8 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
 }
 
 FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3& R, const Finger& finger,
-                                 const FingerLinks& links, double spread, double tip_gap, double tolerance) {
+                                 const FingerLinks& links, double spread, double tip_gap, double tolerance,
+                                 const FreeBall& ball) {
   FingerClearance out;
   // Object frame, from the fingertip back to the base (chain distance s grows).
   const Vec3 tip = R.transpose() * (links.points[3] - p);
@@ -77,7 +98,7 @@ FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3
     const double length = (to - from).norm();
     if (length > 0) {
       const SegmentClearance c = segment_clearance(object, from, to, finger.link_radius + spread * s,
-                                                   finger.link_radius + spread * (s + length), tolerance);
+                                                   finger.link_radius + spread * (s + length), tolerance, ball);
       if (!c.clear) return {false, link, c.distance, c.point};
     }
     from = to;

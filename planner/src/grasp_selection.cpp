@@ -86,7 +86,7 @@ CandidateScore score_candidate(const PlannerContext& ctx, int finger, const Join
   const Vec3 xl = x + ctx.request.lift_height * candidate.normal;
   double m0 = 0;
   if (!ik_step(f, poses[0].apply(x), q_ref, margin, s.q0, m0, kInf) ||
-      !ctx.clears_object(finger, poses[0], s.q0, 0.0, -1.0)) {
+      !ctx.clears_object(finger, poses[0], s.q0, 0.0, -1.0, candidate.ball)) {
     s.room = -1;
     return s;
   }
@@ -94,7 +94,7 @@ CandidateScore score_candidate(const PlannerContext& ctx, int finger, const Join
   s.room = 1;
   s.margin = m0;
   JointVec qk = s.q0;
-  ClearanceTracker clearance(ctx, finger);
+  ClearanceTracker clearance(ctx, finger, candidate.ball);
   const std::size_t end = std::min(poses.size(), static_cast<std::size_t>(std::max(cap, 1)));
   for (std::size_t k = 1; k < end; ++k) {
     JointVec qn;
@@ -248,6 +248,7 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
   // A free finger carries no load: its path only needs half the margin (but stays inside the limits).
   const double margin = 0.5 * ctx.request.joint_margin;
   const double h = lift_to_height(ctx, finger, from);
+  const FreeBall from_ball = ctx.surface(from).ball, to_ball = ctx.surface(to_in).ball;
   Vec2 to = to_in;
   if (ctx.domain.v_periodic) {  // go the shortest way round in v
     const double period = ctx.domain.v_max - ctx.domain.v_min;
@@ -307,9 +308,11 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
     // legs; the lift and put-down (the first and last nz targets) leave and reach the surface.
     const int legs_end = static_cast<int>(tips.size()) - nz;
     auto accept = [&](int k, const JointVec& q_prev, const JointVec& q_new) {
-      const double tip_gap = (k >= nz - 1 && k < legs_end) ? 0.5 * h : -1.0;
+      const bool leg = k >= nz - 1 && k < legs_end;
+      // Near the old and the new contact their tangent balls certify the links cheaply.
+      const FreeBall& ball = k < nz ? from_ball : k >= legs_end ? to_ball : FreeBall{};
       if (!ctx.clears_object(finger, pose, q_new, (q_new - q_prev).cwiseAbs().sum(),
-                             tip_gap < 0 ? tip_gap : 0.5 * ctx.request.lift_height))
+                             leg ? 0.5 * ctx.request.lift_height : -1.0, ball))
         return false;
       if (others == nullptr) return true;
       const double motion = (q_new - q_prev).cwiseAbs().sum() * (f.l0 + f.l1 + f.l2);

@@ -138,7 +138,7 @@ StepCheck check_step(const PlannerContext& ctx, const Pose& start, const std::ve
     const Vec3 x = s.point + f.tip_radius * s.normal;
     JointVec qi = q[static_cast<std::size_t>(i)];
     std::size_t flow = 0;
-    detail::ClearanceTracker clearance(ctx, i);
+    detail::ClearanceTracker clearance(ctx, i, s.ball);
     for (std::size_t k = 0; k < poses.size(); ++k) {
       JointVec qn;
       double m = 0;

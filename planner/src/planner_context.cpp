@@ -67,7 +67,7 @@ std::vector<SurfaceSample> surface_spread_samples(const Object& object, int coun
       const SurfaceCoords c = normalize_coords(domain, {p.coords.u, p.coords.v, 0.0});
       const Lifted l = object.lift(c, ProjectionMode::smooth);
       if (!l.point.allFinite() || !l.normal.allFinite()) return;
-      out[k] = {Vec2(c.u, c.v), l.point, l.normal};
+      out[k] = {Vec2(c.u, c.v), l.point, l.normal, contact_ball(object, l.point)};
       ok[k] = 1;
     } catch (const Error&) {
     }
@@ -113,7 +113,7 @@ SurfaceSample PlannerContext::surface(const Vec2& uv) const {
   const SurfaceCoords c = normalize_coords(domain, {uv.x(), uv.y(), 0.0});
   const Lifted l = object.lift(c, ProjectionMode::smooth);
   require(l.point.allFinite() && l.normal.allFinite(), "object '" + object.name() + "' lifted a non-finite point");
-  return {uv, l.point, l.normal};
+  return {uv, l.point, l.normal, contact_ball(object, l.point)};
 }
 
 Vec3 PlannerContext::tip(int finger, const Vec2& uv, double z) const {
@@ -167,10 +167,16 @@ int PlannerContext::chart_samples(double delta) const {
   return std::max(2, static_cast<int>(std::ceil(std::abs(delta) / chart_span * per_span)));
 }
 
-bool PlannerContext::clears_object(int finger, const Pose& pose, const JointVec& q, double spread,
-                                   double tip_gap) const {
+FreeBall contact_ball(const Object& object, const Vec3& point) {
+  const double diagonal = object.bounds().diagonal();
+  return tangent_ball(object, point, 0.5 * diagonal, 0.5 * kClearanceTolerance * diagonal);
+}
+
+bool PlannerContext::clears_object(int finger, const Pose& pose, const JointVec& q, double spread, double tip_gap,
+                                   const FreeBall& ball) const {
   const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
-  return finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), spread, tip_gap, clearance_tolerance).clear;
+  return finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), spread, tip_gap, clearance_tolerance, ball)
+      .clear;
 }
 
 bool PlannerContext::clears_finger(int i, const JointVec& q_i, int j, const JointVec& q_j, double motion) const {

@@ -10,6 +10,7 @@
 #include "strata/geometry/object.hpp"
 #include "strata/kinematics/hand.hpp"
 #include "strata/kinematics/ik.hpp"
+#include "strata/planner/collision.hpp"
 #include "strata/planner/palm_flows.hpp"
 #include "strata/planner/plan_request.hpp"
 
@@ -27,7 +28,11 @@ struct SurfaceSample {
   Vec2 uv = Vec2::Zero();
   Vec3 point = Vec3::Zero();
   Vec3 normal = Vec3::Zero();
+  FreeBall ball;  ///< a free ball tangent at the point (contact_ball): certifies the links near a fingertip there
 };
+
+/// The free ball tangent at a contact point (tangent_ball with a0 = half the object's diagonal).
+FreeBall contact_ball(const Object& object, const Vec3& point);
 
 /// Planning resolution: the planner checks IK every this many radians / length units.
 inline constexpr double kAngleResolution = 0.05;
@@ -119,7 +124,9 @@ class PlannerContext {
   /// `spread` widens the clearance away from the fingertip, by spread * (chain distance), to
   /// cover the motion since the previous checked sample (its object rotation plus |dq|_1);
   /// tip_gap < 0 for a fingertip on (or lifting straight off) the surface.
-  bool clears_object(int finger, const Pose& pose, const JointVec& q, double spread, double tip_gap) const;
+  /// `ball`: a free ball (object frame) that certifies links near the fingertip cheaply.
+  bool clears_object(int finger, const Pose& pose, const JointVec& q, double spread, double tip_gap,
+                     const FreeBall& ball = {}) const;
   /// True if finger i at q_i and finger j at q_j keep finger_gap + motion apart (palm frame).
   bool clears_finger(int i, const JointVec& q_i, int j, const JointVec& q_j, double motion) const;
 
@@ -129,7 +136,9 @@ class PlannerContext {
 };
 
 /// Motion budget (rad-equivalent spread, see sample_spread) a clearance check certifies ahead.
-inline constexpr double kClearanceBudget = 0.3;
+inline constexpr double kClearanceBudget = 0.15;
+/// Poses checked without the budget after a wider check failed.
+inline constexpr int kBudgetRest = 4;
 
 /// The collision checks of one contact finger along a tracked sequence of poses, with the same
 /// verdicts as a check at every pose (PlannerContext::clears_object with that pose's spread) but
@@ -138,25 +147,34 @@ inline constexpr double kClearanceBudget = 0.3;
 /// the budget up; only if that wider check fails is the pose checked as it is.
 class ClearanceTracker {
  public:
-  ClearanceTracker(const PlannerContext& ctx, int finger) : ctx_(ctx), finger_(finger) {}
+  ClearanceTracker(const PlannerContext& ctx, int finger, const FreeBall& ball) : ctx_(ctx), finger_(finger), ball_(ball) {}
   /// True if the finger clears the object at pose with joints q, `spread` after the previous pose.
   bool step(const Pose& pose, const JointVec& q, double spread) {
     if (spread <= budget_) {
       budget_ -= spread;
       return true;
     }
-    if (ctx_.clears_object(finger_, pose, q, spread + kClearanceBudget, -1.0)) {
-      budget_ = kClearanceBudget;
-      return true;
+    // The wider check is worth trying only while it tends to pass: after a failure the next
+    // kBudgetRest poses are checked as they are.
+    if (rest_ == 0) {
+      if (ctx_.clears_object(finger_, pose, q, spread + kClearanceBudget, -1.0, ball_)) {
+        budget_ = kClearanceBudget;
+        return true;
+      }
+      rest_ = kBudgetRest;
+    } else {
+      --rest_;
     }
     budget_ = 0;
-    return ctx_.clears_object(finger_, pose, q, spread, -1.0);
+    return ctx_.clears_object(finger_, pose, q, spread, -1.0, ball_);
   }
 
  private:
   const PlannerContext& ctx_;
   int finger_;
+  FreeBall ball_;
   double budget_ = 0;
+  int rest_ = 0;
 };
 
 /// Result of following one finger along a sequence of targets.

@@ -22,13 +22,28 @@ struct SegmentClearance {
   int evaluations = 0;        ///< distance queries used
 };
 
+/// A ball known to hold no point of the object (object frame): every point p is at signed
+/// distance >= radius - |p - centre|. A contact's tangent ball (tangent_ball) lets the links next
+/// to a fingertip on the surface be certified without walking down to the contact point.
+struct FreeBall {
+  Vec3 centre = Vec3::Zero();
+  double radius = -1;  ///< < 0: no ball
+};
+
+/// The largest ball of radius a <= a0 (a0, a0/2, ...) that sits on the surface point c along the
+/// object's closest-mode normal there and is free of the object to within tolerance: centre
+/// c + a n, radius the object's distance from it (>= a - tolerance). radius < 0 if none is found.
+FreeBall tangent_ball(const Object& object, const Vec3& c, double a0, double tolerance);
+
 /// Decides whether the segment [a, b] (object frame) stays at signed distance >= threshold from
 /// the object, to within tolerance (> 0): bisection on intervals, an interval of half-length l
 /// whose midpoint has distance d is certified when d - l >= threshold - tolerance. The threshold
 /// may vary along the segment: threshold_a at a, threshold_b at b, affine in between (the
 /// planner widens it away from a fingertip to cover the motion between two checked samples).
+/// With a free `ball`, an interval is also certified when the ball's bound radius - |p - centre|
+/// clears the threshold at both its ends (bound minus threshold is concave along the segment).
 SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Vec3& b, double threshold_a,
-                                   double threshold_b, double tolerance);
+                                   double threshold_b, double tolerance, const FreeBall& ball = {});
 
 /// The same with one threshold along the whole segment.
 inline SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Vec3& b, double threshold,
@@ -49,7 +64,8 @@ struct FingerClearance {
 /// the fingertip centre at >= tip_radius + tip_gap (skipped when tip_gap < 0: a fingertip in
 /// contact sits on the surface by construction). Each to within `tolerance` (segment_clearance).
 FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3& R, const Finger& finger,
-                                 const FingerLinks& links, double spread, double tip_gap, double tolerance);
+                                 const FingerLinks& links, double spread, double tip_gap, double tolerance,
+                                 const FreeBall& ball = {});
 
 /// Smallest distance between segments [a0, a1] and [b0, b1] (exact closed form, Ericson 5.1.9).
 double segment_distance(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1);
