@@ -97,8 +97,9 @@ void run_plan(const PlanOptions& o) {
   std::printf("  min Ferrari-Canny epsilon %.4g (mu %.3g), min joint margin %.4g rad, max FK error %.3g\n",
               s.min_epsilon, request.friction, std::min(s.min_joint_margin, trajectory.min_joint_margin),
               trajectory.max_fk_error);
-  std::printf("  planning %.1f ms, realisation at dt %.3g s: %zu samples in %.1f ms\n", 1e3 * s.planning_time,
-              request.dt, trajectory.samples.size(), 1e3 * realise_time);
+  std::printf("  planning %.1f ms (%ld collision checks, %ld distance queries), realisation at dt %.3g s: %zu samples in %.1f ms\n",
+              1e3 * s.planning_time, s.collision_checks, s.distance_queries, request.dt, trajectory.samples.size(),
+              1e3 * realise_time);
   std::printf("  wrote %s/plan.json, trajectory.csv, states.png\n", o.out.c_str());
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "strata/geometry/error.hpp"
 
@@ -25,58 +26,69 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
   SegmentClearance out;
   const double length = (b - a).norm();
   const Box3 box = object.bounds();
-  // Intervals [t0, t1] of the parameter still to decide, depth first from a (deterministic),
-  // each with the projection of its parent's midpoint: a nearby start for the next one.
-  struct Interval {
-    double t0, t1;
-    int parent;  // index into feet, -1 for none
+  auto point = [&](double t) -> Vec3 { return a + t * (b - a); };
+  auto threshold = [&](double t) { return threshold_a + t * (threshold_b - threshold_a); };
+  // Evaluated points: parameter, signed distance and foot (a nearby start for the next query).
+  // Distances are evaluated lazily: an interval certified by the ball or the box needs none.
+  struct Node {
+    double t;
+    double d = std::numeric_limits<double>::quiet_NaN();
+    Projection foot;
   };
-  Interval stack[64];
-  Projection feet[64];
+  constexpr int kMaxNodes = 96;
+  Node nodes[kMaxNodes];
+  int count = 0;
+  nodes[count++].t = 0;
+  nodes[count++].t = 1;
+  // Distance at node k (seeded by node `seed`'s foot if it has one); false on a violation.
+  auto evaluate = [&](int k, int seed) {
+    Node& nd = nodes[k];
+    if (!std::isnan(nd.d)) return true;
+    const Vec3 p = point(nd.t);
+    nd.foot = seed >= 0 && !std::isnan(nodes[seed].d) ? object.project_near(p, nodes[seed].foot, ProjectionMode::closest)
+                                                      : object.project(p, ProjectionMode::closest);
+    nd.d = nd.foot.coords.z;
+    ++out.evaluations;
+    if (nd.d < out.distance) out.distance = nd.d, out.point = p;
+    if (nd.d < threshold(nd.t) - tolerance) {
+      out.clear = false;
+      out.distance = nd.d, out.point = p;
+      return false;
+    }
+    return true;
+  };
+  // Intervals between two nodes, depth first from a (deterministic).
+  struct Interval {
+    int lo, hi;
+  };
+  Interval stack[kMaxNodes];
   int top = 0;
-  stack[top++] = {0.0, 1.0, -1};
+  stack[top++] = {0, 1};
   while (top > 0) {
     const Interval iv = stack[--top];
-    const double tm = 0.5 * (iv.t0 + iv.t1), half = 0.5 * (iv.t1 - iv.t0) * length;
-    const Vec3 m = a + tm * (b - a);
-    const double lo_threshold = std::max(threshold_a + iv.t0 * (threshold_b - threshold_a),
-                                         threshold_a + iv.t1 * (threshold_b - threshold_a));
+    const double t0 = nodes[iv.lo].t, t1 = nodes[iv.hi].t, span = (t1 - t0) * length;
+    const double worst = std::max(threshold(t0), threshold(t1));  // the threshold is affine
     if (ball.radius >= 0) {
       // radius - |p - centre| - threshold is concave along the segment: its minimum over the
       // interval is at an end.
-      auto slack = [&](double t) {
-        return ball.radius - (a + t * (b - a) - ball.centre).norm() - (threshold_a + t * (threshold_b - threshold_a));
-      };
-      if (slack(iv.t0) >= -tolerance && slack(iv.t1) >= -tolerance) continue;
+      auto slack = [&](double t) { return ball.radius - (point(t) - ball.centre).norm() - threshold(t); };
+      if (slack(t0) >= -tolerance && slack(t1) >= -tolerance) continue;
     }
-    // A point outside the bounding box is at least its distance to the box from the object:
-    // far links are decided without a projection.
+    // A point outside the bounding box is at least its distance to the box from the object.
+    const Vec3 m = point(0.5 * (t0 + t1));
     const double to_box = (m - m.cwiseMax(box.lo).cwiseMin(box.hi)).norm();
-    if (to_box - half >= lo_threshold - tolerance) {
-      if (to_box < out.distance) out.distance = to_box, out.point = m;
-      continue;
-    }
-    // The foot point is exactly the one project() finds (project_near's contract); the
-    // parent's foot only makes finding it cheaper.
-    const Projection foot = iv.parent >= 0 ? object.project_near(m, feet[iv.parent], ProjectionMode::closest)
-                                           : object.project(m, ProjectionMode::closest);
-    const double d = foot.coords.z;
-    ++out.evaluations;
-    if (d < out.distance) out.distance = d, out.point = m;
-    if (d < threshold_a + tm * (threshold_b - threshold_a) - tolerance) {
-      out.clear = false;
-      out.distance = d, out.point = m;
-      return out;
-    }
-    // Every point of the interval is within `half` of m, so at distance >= d - half; the
-    // threshold is affine, so its largest value on the interval is at one end.
-    if (d - half >= lo_threshold - tolerance) continue;
-    // Small enough: every point is at distance >= d - half >= threshold - 2 tolerance.
-    if (half <= tolerance || top + 2 > 64) continue;
-    feet[top] = foot;  // the slot the two children share (the parent's own slot is free now)
-    stack[top + 1] = {iv.t0, tm, top};
-    stack[top] = {tm, iv.t1, top};
-    top += 2;
+    if (to_box - 0.5 * span >= worst - tolerance) continue;
+    if (!evaluate(iv.lo, iv.hi) || !evaluate(iv.hi, iv.lo)) return out;
+    // Every point p of the interval has d(p) >= max(d0 - |p - p0|, d1 - |p - p1|) >= (d0 + d1 - span) / 2.
+    const double d0 = nodes[iv.lo].d, d1 = nodes[iv.hi].d;
+    if (0.5 * (d0 + d1 - span) >= worst - tolerance) continue;
+    // Small enough: every point is within span / 2 <= tolerance of an end, at >= threshold - 2 tolerance.
+    if (0.5 * span <= tolerance || count >= kMaxNodes || top + 2 > kMaxNodes) continue;
+    const int mid = count++;
+    nodes[mid].t = 0.5 * (t0 + t1);
+    if (!evaluate(mid, d0 <= d1 ? iv.lo : iv.hi)) return out;
+    stack[top++] = {mid, iv.hi};
+    stack[top++] = {iv.lo, mid};
   }
   return out;
 }
@@ -89,7 +101,8 @@ FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3
   const Vec3 tip = R.transpose() * (links.points[3] - p);
   if (tip_gap >= 0) {
     const double d = object.project(tip, ProjectionMode::closest).coords.z;
-    if (d < finger.tip_radius + tip_gap - tolerance) return {false, 3, d, tip};
+    ++out.evaluations;
+    if (d < finger.tip_radius + tip_gap - tolerance) return {false, 3, d, tip, out.evaluations};
   }
   Vec3 from = tip;
   double s = 0;
@@ -99,7 +112,8 @@ FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3
     if (length > 0) {
       const SegmentClearance c = segment_clearance(object, from, to, finger.link_radius + spread * s,
                                                    finger.link_radius + spread * (s + length), tolerance, ball);
-      if (!c.clear) return {false, link, c.distance, c.point};
+      out.evaluations += c.evaluations;
+      if (!c.clear) return {false, link, c.distance, c.point, out.evaluations};
     }
     from = to;
     s += length;

@@ -99,6 +99,8 @@ void write_plan_json(std::ostream& out, const Plan& plan, const Trajectory* traj
       {"min_epsilon", number(s.min_epsilon)},
       {"min_joint_margin", number(s.min_joint_margin)},
       {"planning_time", s.planning_time},
+      {"collision_checks", s.collision_checks},
+      {"distance_queries", s.distance_queries},
   };
   if (trajectory) {
     summary["samples"] = trajectory->samples.size();

@@ -334,9 +334,23 @@ std::string stuck_message(const PlannerContext& ctx, const PlanBuilder& b, const
 }
 
 // Steps 1-6 with one candidate source and one relocation policy (PlannerContext::keep_relocatable).
+// Collision-check work over all attempts of one plan_manipulation call.
+struct CheckWork {
+  long checks = 0, queries = 0;
+};
+
 Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& request, detail::CandidateSource source,
-               bool keep_relocatable) {
+               bool keep_relocatable, CheckWork& work) {
   PlannerContext ctx(object, hand, request, source);
+  // Counted whether this attempt succeeds or throws.
+  struct Count {
+    const PlannerContext& ctx;
+    CheckWork& work;
+    ~Count() {
+      work.checks += ctx.collision_checks.load();
+      work.queries += ctx.distance_queries.load();
+    }
+  } count{ctx, work};
   ctx.keep_relocatable = keep_relocatable;
   const int n = ctx.fingers;
   const PlanRequest& r = request;
@@ -519,12 +533,13 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
   // Steps 1-6 with one candidate source: the first relocation policy, and if the motion gets
   // stuck (the relocations chose contacts that left too few fingers removable) again with
   // contacts that keep every one-finger-away grasp force closure whenever a candidate allows it.
+  CheckWork work;
   auto plan_from = [&](detail::CandidateSource source) {
     try {
-      return plan_with(object, hand, request, source, false);
+      return plan_with(object, hand, request, source, false, work);
     } catch (const GoalNotReachable& first) {
       try {
-        return plan_with(object, hand, request, source, true);
+        return plan_with(object, hand, request, source, true, work);
       } catch (const GoalNotReachable&) {
         throw GoalNotReachable(first.what());
       }
@@ -545,6 +560,8 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
     }
   }
   plan.summary.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
+  plan.summary.collision_checks = work.checks;
+  plan.summary.distance_queries = work.queries;
   return plan;
 }
 

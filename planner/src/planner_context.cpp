@@ -175,8 +175,11 @@ FreeBall contact_ball(const Object& object, const Vec3& point) {
 bool PlannerContext::clears_object(int finger, const Pose& pose, const JointVec& q, double spread, double tip_gap,
                                    const FreeBall& ball) const {
   const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
-  return finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), spread, tip_gap, clearance_tolerance, ball)
-      .clear;
+  const FingerClearance c =
+      finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), spread, tip_gap, clearance_tolerance, ball);
+  collision_checks.fetch_add(1, std::memory_order_relaxed);
+  distance_queries.fetch_add(c.evaluations, std::memory_order_relaxed);
+  return c.clear;
 }
 
 bool PlannerContext::clears_finger(int i, const JointVec& q_i, int j, const JointVec& q_j, double motion) const {

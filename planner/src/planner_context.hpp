@@ -1,6 +1,7 @@
 #pragma once
 // Internal to the planner: the object/hand/request bundle every planning stage uses,
 // poses along flows, and IK tracking along a sequence of fingertip targets.
+#include <atomic>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -127,6 +128,8 @@ class PlannerContext {
   /// `ball`: a free ball (object frame) that certifies links near the fingertip cheaply.
   bool clears_object(int finger, const Pose& pose, const JointVec& q, double spread, double tip_gap,
                      const FreeBall& ball = {}) const;
+  /// Work of the collision checks so far (PlanSummary::collision_checks, distance_queries).
+  mutable std::atomic<long> collision_checks{0}, distance_queries{0};
   /// True if finger i at q_i and finger j at q_j keep finger_gap + motion apart (palm frame).
   bool clears_finger(int i, const JointVec& q_i, int j, const JointVec& q_j, double motion) const;
 

@@ -57,6 +57,7 @@ struct FingerClearance {
   int link = -1;              ///< first link found too close (0: base -> joint 2, 1: l1, 2: l2), 3: the fingertip
   double distance = 0;        ///< its signed distance to the object at `point`
   Vec3 point = Vec3::Zero();  ///< object frame
+  int evaluations = 0;        ///< distance queries used
 };
 
 /// Checks finger's links (palm frame, object at pose p + R x) against the object: a link point at

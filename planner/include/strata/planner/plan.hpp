@@ -57,6 +57,8 @@ struct PlanSummary {
   double min_epsilon = std::numeric_limits<double>::infinity();  ///< over grasps held while a finger is away
   double min_joint_margin = std::numeric_limits<double>::infinity();  ///< over the planner's samples (rad)
   double planning_time = 0;            ///< s, wall clock of plan_manipulation
+  long collision_checks = 0;           ///< finger-object clearance checks made while planning (all attempts)
+  long distance_queries = 0;           ///< object distance queries those checks used
 };
 
 struct Plan {
