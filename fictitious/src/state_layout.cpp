@@ -31,9 +31,9 @@ int StateLayout::phi(int axis) {
   return 3 + axis;
 }
 
-int StateLayout::u(int finger) const { check_finger(finger); return 6 + 3 * finger; }
-int StateLayout::v(int finger) const { check_finger(finger); return 7 + 3 * finger; }
-int StateLayout::z(int finger) const { check_finger(finger); return 8 + 3 * finger; }
+int StateLayout::u(int finger) const { check_finger(finger); return finger_index(finger, 0); }
+int StateLayout::v(int finger) const { check_finger(finger); return finger_index(finger, 1); }
+int StateLayout::z(int finger) const { check_finger(finger); return finger_index(finger, 2); }
 int StateLayout::bottom_u(int finger) const { check_finger(finger); return 6 + 2 * finger; }
 int StateLayout::bottom_v(int finger) const { check_finger(finger); return 7 + 2 * finger; }
 

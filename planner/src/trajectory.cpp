@@ -115,7 +115,7 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
     const Mat3& R0 = seg ? seg->R0 : plan.initial_rotation;
     const int coordinate = seg ? seg->coordinate : -1;
     // The finger whose u, v or z this segment moves (-1: an object flow or an empty plan).
-    const int moving = coordinate >= 6 ? (coordinate - 6) / 3 : -1;
+    const int moving = coordinate >= StateLayout::kPoseDim ? StateLayout::finger_of_index(coordinate) : -1;
     const bool object_moves = coordinate >= 0 && coordinate < 6;
     // A contact finger's tip is a fixed material point of the object for the whole segment.
     std::vector<Vec3> material(static_cast<std::size_t>(n));
@@ -156,7 +156,10 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
         fs.u = x0[finger_coordinate(i, 0)];
         fs.v = x0[finger_coordinate(i, 1)];
         fs.z = x0[finger_coordinate(i, 2)];
-        if (is_moving) (coordinate - 6) % 3 == 0 ? fs.u = value : (coordinate - 6) % 3 == 1 ? fs.v = value : fs.z = value;
+        if (is_moving) {
+          const int which = StateLayout::which_of_index(coordinate);
+          (which == 0 ? fs.u : which == 1 ? fs.v : fs.z) = value;
+        }
         fs.contact = fs.z == 0;
         in_contact += fs.contact ? 1 : 0;
         Vec3 x_obj;

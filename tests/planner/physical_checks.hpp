@@ -76,7 +76,7 @@ inline PhysicalMeasures check_physical(const Plan& plan, const Trajectory& tr, c
       if (!fs.contact && seg.relocation >= 0) {
         const double c = object.project(tip_obj).coords.z - f.tip_radius;
         peak[static_cast<std::size_t>(seg.relocation)] = std::max(peak[static_cast<std::size_t>(seg.relocation)], c);
-        const bool leg = (seg.coordinate - 6) % 3 != 2;  // a u or v flow: the tip at full lift height
+        const bool leg = StateLayout::which_of_index(seg.coordinate) != 2;  // a u or v flow: the tip at full lift height
         if (leg) m.min_leg_clearance = std::min(m.min_leg_clearance, c);
       }
       if (!dense) continue;

@@ -57,7 +57,7 @@ inline InvariantMeasures check_plan_invariants(const Plan& p, const Trajectory& 
     if (s.coordinate < 6) {
       EXPECT_EQ(static_cast<int>(s.contacts.size()), n) << "object flow " << k << " with a finger away";
     } else {
-      const int finger = (s.coordinate - 6) / 3;
+      const int finger = StateLayout::finger_of_index(s.coordinate);
       EXPECT_EQ(std::find(s.contacts.begin(), s.contacts.end(), finger), s.contacts.end())
           << "segment " << k << " moves finger " << finger + 1 << " while it is in contact";
     }

@@ -13,6 +13,7 @@
 #include "strata/geometry/mesh_object.hpp"
 #include "strata/geometry/tessellate.hpp"
 #include "strata/kinematics/finger.hpp"
+#include "physical_checks.hpp"
 #include "strata/planner/object_scaling.hpp"
 #include "strata/planner/palm_flows.hpp"
 
@@ -25,9 +26,10 @@ TEST(PlanMesh, TessellatedEggQuarterTurn) {
   PlanRequest r;
   r.axis = Vec3(0, 0, 1);
   r.angle = std::numbers::pi / 2;
-  r.lift_height = 0.8 * mesh.reach(ProjectionMode::smooth).outside;  // the smooth shell is thin
+  r.lift_height = default_lift_height(mesh);
   const Plan p = plan_manipulation(mesh, strata::test::test_hand(), r);
   const Trajectory t = realise(p, mesh, strata::test::test_hand());
+  strata::test::check_physical(p, t, mesh, strata::test::test_hand(), 7);
   const Mat3 goal = Eigen::AngleAxisd(r.angle, Vec3::UnitZ()).toRotationMatrix();
   EXPECT_LT(rotation_distance(p.final_rotation, goal), 1e-9);
   EXPECT_LT(t.max_fk_error, 1e-9);
@@ -43,8 +45,8 @@ TEST(PlanMesh, TessellatedEggQuarterTurn) {
 
 namespace {
 
-// The CLI's set-up for a mesh file (app/plan_command.cpp): fitted to the egg's size, lift height
-// min(0.2, a tenth of the smooth shell).
+// The CLI's set-up for a mesh file (app/plan_command.cpp): fitted to the egg's size, the default
+// lift height.
 struct FittedMeshTask {
   std::unique_ptr<Object> object;
   PlanRequest request;
@@ -56,7 +58,7 @@ FittedMeshTask fitted_mesh_task(const std::string& file, double angle) {
   FittedMeshTask t;
   t.object = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/" + file));
   t.request.angle = angle;
-  t.request.lift_height = std::min(0.2, 0.1 * t.object->reach(ProjectionMode::smooth).outside);
+  t.request.lift_height = default_lift_height(*t.object);
   t.plan = plan_manipulation(*t.object, strata::test::test_hand(), t.request);
   t.trajectory = realise(t.plan, *t.object, strata::test::test_hand(), 0.01);
   return t;
@@ -75,6 +77,7 @@ TEST(PlanMesh, EllipsoidMeshFullTurn) {
   EXPECT_LT(p.final_state.head<3>().norm(), 1e-9);
   EXPECT_GE(p.summary.min_epsilon, t.request.min_epsilon);
   strata::test::check_plan_invariants(p, t.trajectory, *t.object, strata::test::test_hand(), t.request);
+  strata::test::check_physical(p, t.trajectory, *t.object, strata::test::test_hand(), 3);
   std::printf("ellipsoid.off 360 deg: %d relocations, %zu segments, eps_min %.4g, margin_min %.4g rad\n",
               p.summary.relocations, p.segments.size(), p.summary.min_epsilon, p.summary.min_joint_margin);
 }

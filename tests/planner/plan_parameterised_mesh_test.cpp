@@ -17,14 +17,15 @@
 #include "planner_fixture.hpp"
 #include "strata/geometry/mesh.hpp"
 #include "strata/geometry/mesh_object.hpp"
+#include "physical_checks.hpp"
 #include "strata/planner/object_scaling.hpp"
 
 using namespace strata;
 
 namespace {
 
-// The CLI's set-up for a mesh file (app/plan_command.cpp): fitted to the egg's size, lift
-// height min(0.2, a tenth of the smooth shell).
+// The CLI's set-up for a mesh file (app/plan_command.cpp): fitted to the egg's size, the default
+// lift height.
 struct MeshTask {
   std::unique_ptr<Object> object;
   PlanRequest request;
@@ -39,7 +40,7 @@ const MeshTask& mesh_task(const std::string& file, double angle_deg) {
     auto t = std::make_unique<MeshTask>();
     t->object = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/" + file));
     t->request.angle = angle_deg * std::numbers::pi / 180;
-    t->request.lift_height = std::min(0.2, 0.1 * t->object->reach(ProjectionMode::smooth).outside);
+    t->request.lift_height = default_lift_height(*t->object);
     t->plan = plan_manipulation(*t->object, strata::test::test_hand(), t->request);
     t->trajectory = realise(t->plan, *t->object, strata::test::test_hand(), 0.002);
     slot = std::move(t);
@@ -53,11 +54,16 @@ void expect_planned(const std::string& file, double angle_deg) {
   const Plan& p = t.plan;
   if (file != "fandisk.off") EXPECT_GE(p.summary.relocations, 1);
   const auto m = strata::test::check_plan_invariants(p, t.trajectory, *t.object, strata::test::test_hand(), t.request, 3);
+  const auto phys = strata::test::check_physical(p, t.trajectory, *t.object, strata::test::test_hand(), 3);
+  std::printf("%s %g deg: physical: min link clearance %.3g, peak lift %.3g, leg clearance %.3g, min move %.3g, "
+              "finger separation %.3g\n", file.c_str(), angle_deg, phys.min_link_clearance, phys.min_peak_lift,
+              phys.min_leg_clearance, phys.min_move, phys.min_finger_separation);
   // Free fingertips move continuously and not faster than the planner's cap (kMaxFreeTipSpeed
   // at the peak of each chart flow), even where the chart squeezes the surface: measured
   // between consecutive realised samples, with 5 % for the sampled stretch.
   int chart_flows = 0;
-  for (const Segment& s : p.segments) chart_flows += s.coordinate >= 6 && (s.coordinate - 6) % 3 != 2;
+  for (const Segment& s : p.segments)
+    chart_flows += s.coordinate >= StateLayout::kPoseDim && StateLayout::which_of_index(s.coordinate) != 2;
   double tip_speed = 0;
   for (std::size_t k = 0; k + 1 < t.trajectory.samples.size(); ++k) {
     const TrajectorySample& a = t.trajectory.samples[k];

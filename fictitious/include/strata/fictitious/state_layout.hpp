@@ -22,7 +22,18 @@ class StateLayout {
   /// Number of fingers N.
   int fingers() const { return fingers_; }
   /// Full state dimension 6 + 3N.
-  int dim() const { return 6 + 3 * fingers_; }
+  int dim() const { return dim_for(fingers_); }
+
+  // The layout's arithmetic in one place, unchecked and constexpr for the planner's hot loops.
+  /// The pose coordinates p_x..phi_z come first.
+  static constexpr int kPoseDim = 6;
+  /// Full-state dimension of an N-finger hand.
+  static constexpr int dim_for(int fingers) { return kPoseDim + 3 * fingers; }
+  /// Full-state index of 0-based finger's coordinate `which` (0: u, 1: v, 2: z).
+  static constexpr int finger_index(int finger, int which) { return kPoseDim + 3 * finger + which; }
+  /// For a finger coordinate (index >= kPoseDim): its 0-based finger, and which of u, v, z (0, 1, 2).
+  static constexpr int finger_of_index(int index) { return (index - kPoseDim) / 3; }
+  static constexpr int which_of_index(int index) { return (index - kPoseDim) % 3; }
   /// Bottom-stratum state dimension 6 + 2N (z's dropped, eq. 6).
   int bottom_dim() const { return 6 + 2 * fingers_; }
 

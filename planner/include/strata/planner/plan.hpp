@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "strata/fictitious/state_layout.hpp"
 #include "strata/geometry/types.hpp"
 #include "strata/kinematics/finger.hpp"
 #include "strata/planner/plan_request.hpp"
@@ -22,7 +23,7 @@ std::string coordinate_name(int index, int fingers);
 int coordinate_index(const std::string& name, int fingers);
 
 /// Index of u_i, v_i or z_i (which = 0, 1, 2) of 0-based finger i in the state.
-constexpr int finger_coordinate(int finger, int which) { return 6 + 3 * finger + which; }
+constexpr int finger_coordinate(int finger, int which) { return StateLayout::finger_index(finger, which); }
 
 /// One flow: coordinate `coordinate` goes from start to start + delta over [t0, t1]
 /// as start + delta * s((t - t0) / (t1 - t0)); every other coordinate is constant.

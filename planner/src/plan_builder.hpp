@@ -1,0 +1,90 @@
+#pragma once
+// Internal to the planner: the plan builder (Algorithm 1 step 5), which appends one flow along
+// one coordinate at a time, checks it against its stratum (steps 2-3) and keeps the state.
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "planner_context.hpp"
+#include "strata/fictitious/fictitious_system.hpp"
+#include "strata/planner/plan.hpp"
+#include "strata/planner/time_scaling.hpp"
+
+namespace strata::detail {
+
+// Builds the plan's segments while keeping the current state, pose and joints.
+class PlanBuilder {
+ public:
+  PlanBuilder(Plan& plan, const PlannerContext& ctx) : plan_(plan), ctx_(ctx), fsys_(ctx.fingers) {}
+
+  Eigen::VectorXd x;
+  Mat3 R = Mat3::Identity();
+  std::vector<JointVec> q;
+  double t = 0;
+
+  Pose pose() const { return {x.head<3>(), R}; }
+
+  // Appends a flow of `coordinate` by delta; q_end are the joints at its end.
+  // min_duration: a floor on the flow's duration (chart flows over a stretched chart).
+  void add(int coordinate, double delta, const std::vector<int>& contacts, int step, int relocation,
+           const std::vector<JointVec>& q_end, double min_duration = 0) {
+    if (delta == 0) return;
+    check_stratum(coordinate, contacts);
+    Segment s;
+    s.t0 = t;
+    s.t1 = t + std::max(duration(coordinate, delta), min_duration);
+    s.coordinate = coordinate;
+    s.start = x[coordinate];
+    s.delta = delta;
+    s.contacts = contacts;
+    s.step = step;
+    s.relocation = relocation;
+    s.x0 = x;
+    s.R0 = R;
+    s.q0 = q;
+    plan_.segments.push_back(std::move(s));
+    x[coordinate] += delta;
+    if (coordinate >= 3 && coordinate < 6) R = axis_rotation(coordinate - 3, delta) * R;  // palm-frame ω
+    q = q_end;
+    t = plan_.segments.back().t1;
+  }
+
+ private:
+  double duration(int coordinate, double delta) const {
+    const PlanRequest& r = ctx_.request;
+    double speed = r.linear_speed;
+    if (coordinate >= 3 && coordinate < 6) speed = r.angular_speed;
+    if (coordinate >= StateLayout::kPoseDim && StateLayout::which_of_index(coordinate) != 2) speed = r.chart_speed;
+    return std::max(r.min_segment_duration, peak_rate(r.time_scaling) * std::abs(delta) / speed);
+  }
+
+  // Steps 2-3: every flow must be an input of the stratum it runs in (Σ_f, Definition 7):
+  // p, phi anywhere; u_i, v_i, z_i only while finger i is free.
+  void check_stratum(int coordinate, const std::vector<int>& contacts) {
+    std::uint64_t mask = 0;
+    for (int c : contacts) mask |= std::uint64_t{1} << c;
+    auto it = inputs_.find(mask);
+    if (it == inputs_.end()) {
+      const StratumSystem sys = fsys_.stratum_system(Stratum(ctx_.fingers, mask));
+      it = inputs_.emplace(mask, sys.coordinates).first;
+    }
+    if (std::find(it->second.begin(), it->second.end(), coordinate) == it->second.end())
+      throw Error("internal planner error: flow of coordinate " + std::to_string(coordinate) +
+                  " is not an input of its stratum");
+  }
+
+  Plan& plan_;
+  const PlannerContext& ctx_;
+  FictitiousSystem fsys_;
+  std::map<std::uint64_t, std::vector<int>> inputs_;
+};
+
+/// The fingers 0..n-1 without `skip` (-1: all of them).
+inline std::vector<int> all_but(int n, int skip) {
+  std::vector<int> out;
+  for (int i = 0; i < n; ++i)
+    if (i != skip) out.push_back(i);
+  return out;
+}
+
+}  // namespace strata::detail

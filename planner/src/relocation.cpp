@@ -1,0 +1,120 @@
+#include "relocation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "strata/planner/time_scaling.hpp"
+
+namespace strata::detail {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+RelocationPhase::RelocationPhase(const PlannerContext& ctx, Plan& plan, PlanBuilder& builder,
+                                 std::vector<SurfaceSample>& contacts, const StepCheck& check, std::vector<Pose> ahead,
+                                 int step_index)
+    : ctx_(ctx), plan_(plan), b_(builder), contacts_(contacts), check_(check), ahead_(std::move(ahead)),
+      step_index_(step_index), failing_(static_cast<std::size_t>(ctx.fingers), false) {
+  for (const auto& fl : check_.failing) failing_[static_cast<std::size_t>(fl.second)] = true;
+}
+
+bool RelocationPhase::run() {
+  const int n = ctx_.fingers;
+  std::vector<int> order;
+  for (const auto& fl : check_.failing) order.push_back(fl.second);
+  for (int i = 0; i < n; ++i)
+    if (!failing_[static_cast<std::size_t>(i)]) order.push_back(i);
+  bool relocated = false;
+  for (const int i : order) relocated |= relocate(i, -1);
+  // A finger that still cannot follow, because the grasp without it is not force closure:
+  // first move another finger so that it becomes force closure, then move this one.
+  for (const auto& fl : check_.failing) {
+    const int i = fl.second;
+    if (!failing_[static_cast<std::size_t>(i)]) continue;
+    for (int j = 0; j < n && failing_[static_cast<std::size_t>(i)]; ++j)
+      if (j != i && relocate(j, i)) {
+        relocated = true;
+        relocate(i, -1);
+      }
+  }
+  return relocated;
+}
+
+bool RelocationPhase::relocate(int i, int help) {
+  const int n = ctx_.fingers;
+  const std::size_t fi = static_cast<std::size_t>(i);
+  const PlanRequest& r = ctx_.request;
+  // The grasp holding the object while finger i is away (pose independent).
+  std::vector<SurfaceSample> hold;
+  for (int j = 0; j < n; ++j)
+    if (j != i) hold.push_back(contacts_[static_cast<std::size_t>(j)]);
+  int room_here = 0;
+  const int full = static_cast<int>(ahead_.size());
+  if (help < 0 && !failing_[fi]) {
+    // A finger that can still follow is worth moving only if it would otherwise soon stop
+    // (less than half the lookahead) and the move at least doubles its room.
+    room_here = std::max(0, score_candidate(ctx_, i, b_.q[fi], ahead_, contacts_[fi], full).room);
+    if (2 * room_here >= full) return false;
+  }
+  const double eps = ctx_.epsilon(hold, r.cone_edges);
+  if (eps < r.min_epsilon) return false;
+  const auto choice = choose_relocation(ctx_, i, b_.pose(), contacts_, b_.q, ahead_, help);
+  if (!choice) return false;
+  if (help < 0 && !failing_[fi] && 2 * room_here >= choice->room) return false;
+  failing_[fi] = false;
+  Relocation rel;
+  rel.finger = i;
+  rel.before_step = step_index_;
+  rel.from = contacts_[fi].uv;
+  rel.to = choice->target.uv;
+  rel.epsilon = eps;
+  const int id = static_cast<int>(plan_.relocations.size());
+  plan_.relocations.push_back(rel);
+  min_epsilon_ = std::min(min_epsilon_, eps);
+  min_margin_ = std::min(min_margin_, choice->path.min_margin);
+  append_flows(i, *choice, id);
+  // The state holds the unwrapped v; the sample keeps it too (lift wraps it).
+  contacts_[fi] = choice->target;
+  contacts_[fi].uv = Vec2(b_.x[finger_coordinate(i, 0)], b_.x[finger_coordinate(i, 1)]);
+  return true;
+}
+
+void RelocationPhase::append_flows(int i, const RelocationChoice& choice, int id) {
+  const std::size_t fi = static_cast<std::size_t>(i);
+  const PlanRequest& r = ctx_.request;
+  // Moving-off flow z_i: 0 -> h, moving-on flows u_i, v_i at height h, z_i: h -> 0.
+  const std::vector<int> holding = all_but(ctx_.fingers, i);
+  const Vec2 from = contacts_[fi].uv;
+  const double h = choice.path.height;
+  // Joints at each flow's end: IK branch closest to the previous flow's end (the path
+  // check followed the same path densely, so this is the continuous branch).
+  auto joints_at = [&](const Vec2& uv, double z) {
+    std::vector<JointVec> qs = b_.q;
+    JointVec qn;
+    double m = 0;
+    if (ik_step(ctx_.hand.fingers[fi], b_.pose().apply(ctx_.tip(i, uv, z)), b_.q[fi], -kInf, qn, m, kInf)) qs[fi] = qn;
+    return qs;
+  };
+  const int zc = finger_coordinate(i, 2);
+  // A chart leg lasts long enough for the fingertip's peak speed to stay below
+  // kMaxFreeTipSpeed at the leg's stretch (longer only on charts that squeeze the surface).
+  auto leg_floor = [&](double delta, double stretch) {
+    return peak_rate(r.time_scaling) * std::abs(delta) * stretch / kMaxFreeTipSpeed;
+  };
+  b_.add(zc, h, holding, -1, id, joints_at(from, h));
+  // The chart legs (u then v, v then u, or a staircase): each moves one coordinate.
+  Vec2 at = from;
+  for (std::size_t k = 0; k < choice.path.corners.size(); ++k) {
+    const Vec2& next = choice.path.corners[k];
+    const int axis = next.x() != at.x() ? 0 : 1;
+    const double d = (next - at)[axis];
+    b_.add(finger_coordinate(i, axis), d, holding, -1, id, joints_at(next, h), leg_floor(d, choice.path.stretch[k]));
+    at = next;
+  }
+  std::vector<JointVec> q_down = b_.q;
+  q_down[fi] = choice.path.q_end;
+  b_.add(zc, -h, holding, -1, id, q_down);
+}
+
+}  // namespace strata::detail

@@ -1,0 +1,48 @@
+#pragma once
+// Internal to the planner: Algorithm 1 step 6, one relocation phase before a local step that the
+// fingers cannot all follow. Each relocation is the paper's primitive: the moving-off flow z_i
+// 0 -> h, moving-on flows u_i, v_i at height h (one coordinate at a time), z_i h -> 0.
+#include <vector>
+
+#include "grasp_selection.hpp"
+#include "plan_builder.hpp"
+#include "step_check.hpp"
+
+namespace strata::detail {
+
+class RelocationPhase {
+ public:
+  /// A phase at the builder's current state, for the step that `check` found the fingers cannot
+  /// follow; `ahead` are the poses the candidates' room is measured on.
+  RelocationPhase(const PlannerContext& ctx, Plan& plan, PlanBuilder& builder, std::vector<SurfaceSample>& contacts,
+                  const StepCheck& check, std::vector<Pose> ahead, int step_index);
+
+  /// The failing fingers first (earliest failure first), then the others; each is relocated only
+  /// if the grasp holding the object without it is force closure, and (for the others) only if
+  /// that gives it clearly more room. A failing finger whose hold grasp is not force closure is
+  /// helped: another finger first moves to make it so. True if any finger was relocated.
+  bool run();
+
+  /// Smallest Ferrari-Canny epsilon of the hold grasps and joint margin of the paths so far.
+  double min_epsilon() const { return min_epsilon_; }
+  double min_margin() const { return min_margin_; }
+
+ private:
+  /// Relocates finger i (helping finger `help` if >= 0); false if not possible or not useful.
+  bool relocate(int i, int help);
+  /// Appends the relocation's flows (lift, chart legs, put down) for finger i to the plan.
+  void append_flows(int i, const RelocationChoice& choice, int id);
+
+  const PlannerContext& ctx_;
+  Plan& plan_;
+  PlanBuilder& b_;
+  std::vector<SurfaceSample>& contacts_;
+  const StepCheck& check_;
+  std::vector<Pose> ahead_;
+  int step_index_;
+  std::vector<bool> failing_;
+  double min_epsilon_ = std::numeric_limits<double>::infinity();
+  double min_margin_ = std::numeric_limits<double>::infinity();
+};
+
+}  // namespace strata::detail

@@ -1,0 +1,72 @@
+#include "step_check.hpp"
+
+#include <algorithm>
+
+namespace strata::detail {
+
+StepCheck check_step(const PlannerContext& ctx, const Pose& start, const std::vector<ObjectFlow>& flows,
+                     const std::vector<SurfaceSample>& contacts, const std::vector<JointVec>& q) {
+  std::vector<Pose> poses;
+  std::vector<int> flow_end;
+  append_flow_poses(start, flows, poses, &flow_end);
+  StepCheck c;
+  c.q_after.assign(flows.size(), q);
+  // Joints of every finger at every pose (for the finger-finger checks), and how far each got.
+  std::vector<std::vector<JointVec>> q_at(static_cast<std::size_t>(ctx.fingers), std::vector<JointVec>(poses.size()));
+  std::vector<std::size_t> reached(static_cast<std::size_t>(ctx.fingers), 0);
+  for (int i = 0; i < ctx.fingers; ++i) {
+    const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(i)];
+    const SurfaceSample& s = contacts[static_cast<std::size_t>(i)];
+    const Vec3 x = s.point + f.tip_radius * s.normal;
+    JointVec qi = q[static_cast<std::size_t>(i)];
+    std::size_t flow = 0;
+    ClearanceTracker clearance(ctx, i, s.ball);
+    for (std::size_t k = 0; k < poses.size(); ++k) {
+      JointVec qn;
+      double m = 0;
+      const Vec3 xl = x + ctx.request.lift_height * s.normal;
+      const Pose& before = k == 0 ? start : poses[k - 1];
+      if (!ik_step(f, poses[k].apply(x), qi, ctx.request.joint_margin, qn, m) ||
+          !liftable(f, poses[k].apply(xl), qn, ctx.request.joint_margin) ||
+          !clearance.step(poses[k], qn, sample_spread(before, poses[k], qi, qn))) {
+        c.ok = false;
+        c.failing.emplace_back(static_cast<int>(k), i);
+        break;
+      }
+      q_at[static_cast<std::size_t>(i)][k] = qn;
+      reached[static_cast<std::size_t>(i)] = k + 1;
+      qi = qn;
+      c.min_margin = std::min(c.min_margin, m);
+      while (flow < flow_end.size() && static_cast<int>(k) == flow_end[flow]) c.q_after[flow++][static_cast<std::size_t>(i)] = qi;
+    }
+  }
+  // No two fingers touch: at each pose both reached, with room for their motion since the
+  // previous pose (|dq|_1 times the finger's length bounds how far any of its points moved).
+  for (std::size_t k = 0; k < poses.size(); ++k)
+    for (int i = 0; i < ctx.fingers; ++i)
+      for (int j = i + 1; j < ctx.fingers; ++j) {
+        const std::size_t a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
+        if (reached[a] <= k || reached[b] <= k) continue;
+        auto motion = [&](std::size_t f) {
+          const Finger& fi = ctx.hand.fingers[f];
+          const JointVec& prev = k == 0 ? q[f] : q_at[f][k - 1];
+          return (q_at[f][k] - prev).cwiseAbs().sum() * (fi.l0 + fi.l1 + fi.l2);
+        };
+        if (!ctx.clears_finger(i, q_at[a][k], j, q_at[b][k], motion(a) + motion(b))) {
+          c.ok = false;
+          c.failing.emplace_back(static_cast<int>(k), i);
+          c.failing.emplace_back(static_cast<int>(k), j);
+          reached[a] = reached[b] = k;
+        }
+      }
+  // Earliest failure first, each finger once.
+  std::sort(c.failing.begin(), c.failing.end());
+  std::vector<std::pair<int, int>> first;
+  for (const auto& fl : c.failing)
+    if (std::none_of(first.begin(), first.end(), [&](const auto& g) { return g.second == fl.second; }))
+      first.push_back(fl);
+  c.failing = std::move(first);
+  return c;
+}
+
+}  // namespace strata::detail
