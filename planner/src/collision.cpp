@@ -93,30 +93,36 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
   return out;
 }
 
+ClearanceRule moved_between(const FingerLinks& before, const Vec3& p0, const Mat3& R0, const FingerLinks& after,
+                            const Vec3& p1, const Mat3& R1) {
+  ClearanceRule rule;
+  for (std::size_t i = 0; i < 4; ++i)
+    rule.moved[i] = (R1.transpose() * (after.points[i] - p1) - R0.transpose() * (before.points[i] - p0)).norm();
+  return rule;
+}
+
 FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3& R, const Finger& finger,
-                                 const FingerLinks& links, double spread, double tip_gap, double tolerance,
+                                 const FingerLinks& links, const ClearanceRule& rule, double tolerance,
                                  const FreeBall& ball) {
   FingerClearance out;
-  // Object frame, from the fingertip back to the base (chain distance s grows).
   const Vec3 tip = R.transpose() * (links.points[3] - p);
-  if (tip_gap >= 0) {
+  if (rule.tip_gap >= 0) {
     const double d = object.project(tip, ProjectionMode::closest).coords.z;
     ++out.evaluations;
-    if (d < finger.tip_radius + tip_gap - tolerance) return {false, 3, d, tip, out.evaluations};
+    if (d < finger.tip_radius + rule.tip_gap - tolerance) return {false, 3, d, tip, out.evaluations};
   }
-  Vec3 from = tip;
-  double s = 0;
+  // Chain distance of each chain point from the fingertip centre, and its threshold.
+  const double from_tip[4] = {finger.l0 + finger.l1 + finger.l2, finger.l1 + finger.l2, finger.l2, 0.0};
+  auto threshold = [&](std::size_t i) { return finger.link_radius + rule.moved[i] + rule.spread * from_tip[i]; };
+  // The contact link next to the fingertip first: that is where links touch most.
   for (int link = 2; link >= 0; --link) {
-    const Vec3 to = R.transpose() * (links.points[static_cast<std::size_t>(link)] - p);
-    const double length = (to - from).norm();
-    if (length > 0) {
-      const SegmentClearance c = segment_clearance(object, from, to, finger.link_radius + spread * s,
-                                                   finger.link_radius + spread * (s + length), tolerance, ball);
-      out.evaluations += c.evaluations;
-      if (!c.clear) return {false, link, c.distance, c.point, out.evaluations};
-    }
-    from = to;
-    s += length;
+    const std::size_t a = static_cast<std::size_t>(link), b = a + 1;
+    if (from_tip[a] <= from_tip[b]) continue;  // no length (l0 = 0)
+    const SegmentClearance c = segment_clearance(object, R.transpose() * (links.points[b] - p),
+                                                 R.transpose() * (links.points[a] - p), threshold(b), threshold(a),
+                                                 tolerance, ball);
+    out.evaluations += c.evaluations;
+    if (!c.clear) return {false, link, c.distance, c.point, out.evaluations};
   }
   return out;
 }

@@ -22,7 +22,7 @@ constexpr int kScreenEdges = 4;
 constexpr int kTop = 10;
 // Relocation paths: largest spatial gap between two IK samples of a chart leg, and how often
 // an interval may be halved to get there (a cap for degenerate charts).
-constexpr double kMaxTipGap = 2 * kLengthResolution;
+constexpr double kMaxTipGap = 2 * kLengthResolution;  // and at most half the lift height (below)
 constexpr int kMaxTipSplits = 12;
 // Relocation staircase (surface-spread candidates): one waypoint every this much in space.
 constexpr double kChordStep = 2 * kLengthResolution;
@@ -86,7 +86,7 @@ CandidateScore score_candidate(const PlannerContext& ctx, int finger, const Join
   const Vec3 xl = x + ctx.request.lift_height * candidate.normal;
   double m0 = 0;
   if (!ik_step(f, poses[0].apply(x), q_ref, margin, s.q0, m0, kInf) ||
-      !ctx.clears_object(finger, poses[0], s.q0, 0.0, -1.0, candidate.ball)) {
+      !ctx.holds_clear(finger, poses[0], s.q0, poses[0], s.q0, 0.0, candidate.ball)) {
     s.room = -1;
     return s;
   }
@@ -102,7 +102,7 @@ CandidateScore score_candidate(const PlannerContext& ctx, int finger, const Join
     if (!ik_step(f, poses[k].apply(x), qk, margin, qn, m)) break;
     if (!liftable(f, poses[k].apply(xl), qn, margin)) break;
     // The links clear the object here and (spread) on the way from the previous pose.
-    if (!clearance.step(poses[k], qn, sample_spread(poses[k - 1], poses[k], qk, qn))) break;
+    if (!clearance.step(poses[k - 1], qk, poses[k], qn)) break;
     qk = qn;
     s.margin = std::min(s.margin, m);
     ++s.room;
@@ -249,6 +249,9 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
   const double margin = 0.5 * ctx.request.joint_margin;
   const double h = lift_to_height(ctx, finger, from);
   const FreeBall from_ball = ctx.surface(from).ball, to_ball = ctx.surface(to_in).ball;
+  // On the legs a fingertip sample covers the way from the previous one, which must then be
+  // shorter than the tip's clearance h/2 (ClearanceRule::tip_shift).
+  const double max_gap = std::min(kMaxTipGap, 0.5 * ctx.request.lift_height);
   Vec2 to = to_in;
   if (ctx.domain.v_periodic) {  // go the shortest way round in v
     const double period = ctx.domain.v_max - ctx.domain.v_min;
@@ -282,7 +285,7 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
       };
       // Splits the parameter interval (t0, t1] whose end tips are p0 and p1, appending its tips.
       auto split = [&](auto&& self, double t0, double t1, const Vec3& p0, const Vec3& p1, int depth) -> void {
-        if (depth < kMaxTipSplits && (p1 - p0).norm() > kMaxTipGap) {
+        if (depth < kMaxTipSplits && (p1 - p0).norm() > max_gap) {
           const double tm = 0.5 * (t0 + t1);
           const Vec3 pm = ctx.tip(finger, a + (b - a) * tm, h);
           self(self, t0, tm, p0, pm, depth + 1);
@@ -311,9 +314,14 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
       const bool leg = k >= nz - 1 && k < legs_end;
       // Near the old and the new contact their tangent balls certify the links cheaply.
       const FreeBall& ball = k < nz ? from_ball : k >= legs_end ? to_ball : FreeBall{};
-      if (!ctx.clears_object(finger, pose, q_new, (q_new - q_prev).cwiseAbs().sum(),
-                             leg ? 0.5 * ctx.request.lift_height : -1.0, ball))
-        return false;
+      // The object is still: the links' move since the previous sample widens the clearance.
+      const Finger& ff = ctx.hand.fingers[static_cast<std::size_t>(finger)];
+      ClearanceRule rule = moved_between(finger_links(ff, q_prev), pose.p, pose.R, finger_links(ff, q_new), pose.p, pose.R);
+      // On the lift and the descent the fingertip runs along the lift fibre, away from the surface
+      // or down to the contact: its own move does not narrow its clearance.
+      if (!leg) rule.moved[3] = 0;
+      rule.tip_gap = leg ? 0.5 * ctx.request.lift_height : -1.0;
+      if (!ctx.clears_object(finger, pose, q_new, rule, ball)) return false;
       if (others == nullptr) return true;
       const double motion = (q_new - q_prev).cwiseAbs().sum() * (f.l0 + f.l1 + f.l2);
       for (int j = 0; j < ctx.fingers; ++j)

@@ -129,7 +129,8 @@ std::string stuck_message(const PlannerContext& ctx, const PlanBuilder& b, const
   if (!chk.failing.empty()) {
     const int i = chk.failing.front().second;
     m << " finger " << i + 1 << " (" << ctx.hand.fingers[static_cast<std::size_t>(i)].name
-      << ") cannot follow the next local step, and no relocation found a new contact it can hold with joint margin "
+      << ") cannot follow the next local step: " << chk.reason
+      << "; and no relocation found a new contact it can hold with joint margin "
       << r.joint_margin << " rad, links clear of the object and of the other fingers, lift height " << r.lift_height
       << ", and a force-closure grasp (mu " << r.friction << ") while it is away";
   } else {

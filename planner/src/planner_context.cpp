@@ -172,14 +172,21 @@ FreeBall contact_ball(const Object& object, const Vec3& point) {
   return tangent_ball(object, point, 0.5 * diagonal, 0.5 * kClearanceTolerance * diagonal);
 }
 
-bool PlannerContext::clears_object(int finger, const Pose& pose, const JointVec& q, double spread, double tip_gap,
+bool PlannerContext::clears_object(int finger, const Pose& pose, const JointVec& q, const ClearanceRule& rule,
                                    const FreeBall& ball) const {
   const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
-  const FingerClearance c =
-      finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), spread, tip_gap, clearance_tolerance, ball);
+  const FingerClearance c = finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), rule, clearance_tolerance, ball);
   collision_checks.fetch_add(1, std::memory_order_relaxed);
   distance_queries.fetch_add(c.evaluations, std::memory_order_relaxed);
   return c.clear;
+}
+
+bool PlannerContext::holds_clear(int finger, const Pose& before, const JointVec& q_before, const Pose& pose,
+                                 const JointVec& q, double budget, const FreeBall& ball) const {
+  const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
+  ClearanceRule rule = moved_between(finger_links(f, q_before), before.p, before.R, finger_links(f, q), pose.p, pose.R);
+  rule.spread = budget;
+  return clears_object(finger, pose, q, rule, ball);
 }
 
 bool PlannerContext::clears_finger(int i, const JointVec& q_i, int j, const JointVec& q_j, double motion) const {

@@ -121,13 +121,14 @@ class PlannerContext {
   double clearance_tolerance = 0;  ///< segment_clearance tolerance: kClearanceTolerance * diagonal
   double min_relocation = 0;       ///< a relocation moves its contact at least this far: kMinRelocation * diagonal
   double finger_gap = 0;           ///< fingers stay this far apart at planning samples: kFingerGap * diagonal
-  /// True if finger i at joints q (object at pose) clears the object (finger_clearance):
-  /// `spread` widens the clearance away from the fingertip, by spread * (chain distance), to
-  /// cover the motion since the previous checked sample (its object rotation plus |dq|_1);
-  /// tip_gap < 0 for a fingertip on (or lifting straight off) the surface.
+  /// True if finger i at joints q (object at pose) clears the object by `rule` (finger_clearance).
   /// `ball`: a free ball (object frame) that certifies links near the fingertip cheaply.
-  bool clears_object(int finger, const Pose& pose, const JointVec& q, double spread, double tip_gap,
+  bool clears_object(int finger, const Pose& pose, const JointVec& q, const ClearanceRule& rule,
                      const FreeBall& ball = {}) const;
+  /// The same for a contact finger carried by the object from (before, q_before) to (pose, q), with
+  /// an extra widening of budget * (chain distance from the fingertip) (ClearanceTracker).
+  bool holds_clear(int finger, const Pose& before, const JointVec& q_before, const Pose& pose, const JointVec& q,
+                   double budget, const FreeBall& ball = {}) const;
   /// Work of the collision checks so far (PlanSummary::collision_checks, distance_queries).
   mutable std::atomic<long> collision_checks{0}, distance_queries{0};
   /// True if finger i at q_i and finger j at q_j keep finger_gap + motion apart (palm frame).
@@ -144,15 +145,17 @@ inline constexpr double kClearanceBudget = 0.15;
 inline constexpr int kBudgetRest = 4;
 
 /// The collision checks of one contact finger along a tracked sequence of poses, with the same
-/// verdicts as a check at every pose (PlannerContext::clears_object with that pose's spread) but
+/// verdicts as a check at every pose (PlannerContext::holds_clear with that pose's spread) but
 /// fewer checks: a pose is first checked with a wider clearance, kClearanceBudget * (chain
 /// distance) more, which then also certifies the next poses until their accumulated spread uses
 /// the budget up; only if that wider check fails is the pose checked as it is.
 class ClearanceTracker {
  public:
   ClearanceTracker(const PlannerContext& ctx, int finger, const FreeBall& ball) : ctx_(ctx), finger_(finger), ball_(ball) {}
-  /// True if the finger clears the object at pose with joints q, `spread` after the previous pose.
-  bool step(const Pose& pose, const JointVec& q, double spread) {
+  /// True if the finger clears the object at pose with joints q, coming from (before, q_before).
+  bool step(const Pose& before, const JointVec& q_before, const Pose& pose, const JointVec& q) {
+    // How far the links can have turned about the fingertip: bounds the motion per unit of chain distance.
+    const double spread = sample_spread(before, pose, q_before, q);
     if (spread <= budget_) {
       budget_ -= spread;
       return true;
@@ -160,7 +163,7 @@ class ClearanceTracker {
     // The wider check is worth trying only while it tends to pass: after a failure the next
     // kBudgetRest poses are checked as they are.
     if (rest_ == 0) {
-      if (ctx_.clears_object(finger_, pose, q, spread + kClearanceBudget, -1.0, ball_)) {
+      if (ctx_.holds_clear(finger_, before, q_before, pose, q, kClearanceBudget, ball_)) {
         budget_ = kClearanceBudget;
         return true;
       }
@@ -169,7 +172,7 @@ class ClearanceTracker {
       --rest_;
     }
     budget_ = 0;
-    return ctx_.clears_object(finger_, pose, q, spread, -1.0, ball_);
+    return ctx_.holds_clear(finger_, before, q_before, pose, q, 0.0, ball_);
   }
 
  private:

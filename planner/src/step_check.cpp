@@ -10,6 +10,7 @@ StepCheck check_step(const PlannerContext& ctx, const Pose& start, const std::ve
   std::vector<int> flow_end;
   append_flow_poses(start, flows, poses, &flow_end);
   StepCheck c;
+  int earliest = -1;  // sample of the earliest failure (its reason is c.reason)
   c.q_after.assign(flows.size(), q);
   // Joints of every finger at every pose (for the finger-finger checks), and how far each got.
   std::vector<std::vector<JointVec>> q_at(static_cast<std::size_t>(ctx.fingers), std::vector<JointVec>(poses.size()));
@@ -26,11 +27,17 @@ StepCheck check_step(const PlannerContext& ctx, const Pose& start, const std::ve
       double m = 0;
       const Vec3 xl = x + ctx.request.lift_height * s.normal;
       const Pose& before = k == 0 ? start : poses[k - 1];
-      if (!ik_step(f, poses[k].apply(x), qi, ctx.request.joint_margin, qn, m) ||
-          !liftable(f, poses[k].apply(xl), qn, ctx.request.joint_margin) ||
-          !clearance.step(poses[k], qn, sample_spread(before, poses[k], qi, qn))) {
+      const char* why = nullptr;
+      if (!ik_step(f, poses[k].apply(x), qi, ctx.request.joint_margin, qn, m))
+        why = "its contact leaves its workspace (reach or joint limits with the margin)";
+      else if (!liftable(f, poses[k].apply(xl), qn, ctx.request.joint_margin))
+        why = "it could no longer lift off its contact within its joint limits";
+      else if (!clearance.step(before, qi, poses[k], qn))
+        why = "its links would enter the object";
+      if (why) {
         c.ok = false;
         c.failing.emplace_back(static_cast<int>(k), i);
+        if (earliest < 0 || static_cast<int>(k) < earliest) earliest = static_cast<int>(k), c.reason = why;
         break;
       }
       q_at[static_cast<std::size_t>(i)][k] = qn;
@@ -53,6 +60,8 @@ StepCheck check_step(const PlannerContext& ctx, const Pose& start, const std::ve
           return (q_at[f][k] - prev).cwiseAbs().sum() * (fi.l0 + fi.l1 + fi.l2);
         };
         if (!ctx.clears_finger(i, q_at[a][k], j, q_at[b][k], motion(a) + motion(b))) {
+          if (earliest < 0 || static_cast<int>(k) < earliest)
+            earliest = static_cast<int>(k), c.reason = "it would touch finger " + std::to_string(j + 1);
           c.ok = false;
           c.failing.emplace_back(static_cast<int>(k), i);
           c.failing.emplace_back(static_cast<int>(k), j);

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to the planner: IK tracking of every finger along one local step (Algorithm 1 step 6's
 // trigger): joint limits with margin, liftability, links clear of the object and of each other.
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -14,6 +15,8 @@ struct StepCheck {
   std::vector<std::pair<int, int>> failing;     ///< (first failing sample, finger), earliest first, each finger once
   std::vector<std::vector<JointVec>> q_after;   ///< per flow, joints of every finger at its end
   double min_margin = std::numeric_limits<double>::infinity();
+  /// Why the earliest failure failed, in the user's terms ("" when ok).
+  std::string reason;
 };
 
 /// Follows every finger through the flows' sampled poses from start (joints q).

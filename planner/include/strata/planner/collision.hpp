@@ -5,6 +5,7 @@
 // on meshes exactly the distance and side tests of `strata project`). Along a segment they
 // are certified with the distance function's 1-Lipschitz bound |d(p) - d(q)| <= |p - q|, so a
 // segment is decided everywhere on it, not at sample points. Conventions: docs/planner.md.
+#include <array>
 #include <limits>
 
 #include "strata/geometry/object.hpp"
@@ -60,12 +61,29 @@ struct FingerClearance {
   int evaluations = 0;        ///< distance queries used
 };
 
-/// Checks finger's links (palm frame, object at pose p + R x) against the object: a link point at
-/// chain distance s from the fingertip centre must be at signed distance >= link_radius + spread * s,
-/// the fingertip centre at >= tip_radius + tip_gap (skipped when tip_gap < 0: a fingertip in
-/// contact sits on the surface by construction). Each to within `tolerance` (segment_clearance).
+/// How far a finger's links must stay from the object at one checked sample, widened by how far
+/// they moved since the previous sample, so that the sample's verdict also covers the way there.
+/// A link point must be at signed distance >= link_radius + margin, where the margin is affine
+/// along each link between its ends' values: at the base, joint 2, joint 3 and the fingertip
+/// centre (chain points 0..3) it is moved[i] + spread * (chain distance from the fingertip).
+/// A link point's displacement is affine in its place on the link, so its length is at most the
+/// affine interpolation of its ends' displacements: moved[] bounds every point's straight-line
+/// move between the two samples (first order in the step; docs/planner.md).
+struct ClearanceRule {
+  std::array<double, 4> moved{};  ///< how far each chain point moved (object frame) since the previous sample
+  double spread = 0;              ///< extra widening per unit chain distance from the fingertip (a look-ahead budget)
+  double tip_gap = -1;  ///< the fingertip centre at >= tip_radius + tip_gap; < 0: not checked (on the surface)
+};
+
+/// The rule for a finger that went from links `before` (object at p0, R0) to `after` (p1, R1):
+/// moved[i] is chain point i's displacement in the object frame.
+ClearanceRule moved_between(const FingerLinks& before, const Vec3& p0, const Mat3& R0, const FingerLinks& after,
+                            const Vec3& p1, const Mat3& R1);
+
+/// Checks finger's links (palm frame, object at pose p + R x) against the object by `rule`, each
+/// segment to within `tolerance` (segment_clearance).
 FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3& R, const Finger& finger,
-                                 const FingerLinks& links, double spread, double tip_gap, double tolerance,
+                                 const FingerLinks& links, const ClearanceRule& rule, double tolerance,
                                  const FreeBall& ball = {});
 
 /// Smallest distance between segments [a0, a1] and [b0, b1] (exact closed form, Ericson 5.1.9).
