@@ -2,10 +2,12 @@
 #include "strata/planner/plan_io.hpp"
 
 #include <charconv>
+#include <cstdio>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <ostream>
 
@@ -40,6 +42,16 @@ std::string shell_quote(const std::string& s) {
     else out += c;
   }
   return out + "'";
+}
+
+// A chart coordinate spanning pi or 2 pi is an angle (the analytic surfaces' latitude and
+// longitude); mesh charts are on [0, 1] and have no unit.
+std::string chart_unit(double lo, double hi) {
+  const double span = hi - lo;
+  if (std::abs(span - std::numbers::pi) < 1e-9 || std::abs(span - 2 * std::numbers::pi) < 1e-9) return "[rad]";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "[chart,_%g..%g]", lo, hi);  // no blank: gnuplot's word() splits on them
+  return buf;
 }
 
 }  // namespace
@@ -146,7 +158,7 @@ void write_trajectory_csv(std::ostream& out, const Trajectory& traj) {
 }
 
 void write_states_plot(const Trajectory& traj, const std::string& directory, const std::string& png_name,
-                       int stride) {
+                       int stride, const ChartDomain* chart) {
   require(stride >= 1, "plot stride must be >= 1");
   require(!traj.samples.empty(), "cannot plot an empty trajectory");
   const char* env = std::getenv("STRATA_GNUPLOT");
@@ -161,7 +173,7 @@ void write_states_plot(const Trajectory& traj, const std::string& directory, con
   {
     std::ofstream dat(dir / "states.dat");
     require(static_cast<bool>(dat), "cannot write " + (dir / "states.dat").string());
-    dat << "# t phi_x phi_y phi_z p_x p_y p_z u_1 v_1\n";
+    dat << "# t phi_x phi_y phi_z p_x p_y p_z u_1 v_1 z_1 contact_1 ... contact_N\n";
     std::string line;
     for (std::size_t k = 0; k < traj.samples.size(); ++k) {
       if (k % static_cast<std::size_t>(stride) != 0 && k + 1 != traj.samples.size()) continue;
@@ -172,6 +184,8 @@ void write_states_plot(const Trajectory& traj, const std::string& directory, con
       for (int c = 0; c < 3; ++c) line += ' ', put(line, s.p[c]);
       line += ' ', put(line, s.fingers.empty() ? 0.0 : s.fingers[0].u);
       line += ' ', put(line, s.fingers.empty() ? 0.0 : s.fingers[0].v);
+      line += ' ', put(line, s.fingers.empty() ? 0.0 : s.fingers[0].z);
+      for (const FingerSample& f : s.fingers) line += f.contact ? " 1" : " 0";
       dat << line << '\n';
     }
   }
@@ -180,22 +194,35 @@ void write_states_plot(const Trajectory& traj, const std::string& directory, con
     require(static_cast<bool>(gp), "cannot write " + (dir / "states.gp").string());
     gp << "# The paper's Fig. 4: object orientation/position states and finger 1's (u, v) against time.\n"
           "if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {\n"
-          "  set terminal pngcairo size 1200,1400 font 'sans,10'\n"
+          "  set terminal pngcairo size 1200,1700 font 'sans,10'\n"
           "} else {\n"
-          "  set terminal png size 1200,1400\n"
+          "  set terminal png size 1200,1700\n"
           "}\n"
           "set output '"
        << png_name
        << "'\n"
-          "set multiplot layout 4,2 title 'States of the object and of finger 1 (Fig. 4)'\n"
+          "set multiplot layout 5,2 title 'States of the object and of finger 1, contacts (Fig. 4)'\n"
           "set grid\n"
           "set xlabel 't [s]'\n"
-          "names = 'phi_x phi_y phi_z p_x p_y p_z u_1 v_1'\n"
-          "units = '[rad] [rad] [rad] [length] [length] [length] [rad] [rad]'\n"
-          "do for [k=1:8] {\n"
+          "names = 'phi_x phi_y phi_z p_x p_y p_z u_1 v_1 z_1'\n"
+          "units = '[rad] [rad] [rad] [length] [length] [length] "
+       << (chart ? chart_unit(chart->u_min, chart->u_max) : "[rad]") << ' '
+       << (chart ? chart_unit(chart->v_min, chart->v_max) : "[rad]")
+       << " [length]'\n"
+          "do for [k=1:9] {\n"
           "  set ylabel word(names, k).' '.word(units, k) noenhanced\n"
           "  plot 'states.dat' using 1:(column(k+1)) with lines lw 2 notitle\n"
           "}\n"
+          "# Contact state: finger i's line is at i while it touches the object, at i - 0.5 while free.\n"
+          "set ylabel 'contact (high = touching)' noenhanced\n"
+          "set yrange [0.3:"
+       << traj.fingers + 0.5
+       << "]\n"
+          "set ytics 1\n"
+          "set key below horizontal\n"
+          "plot for [i=1:"
+       << traj.fingers
+       << "] 'states.dat' using 1:(i - 0.5 + 0.5 * column(10 + i)) with steps lw 2 title sprintf('finger %d', i)\n"
           "unset multiplot\n";
   }
   const std::string cmd = "cd " + shell_quote(directory) + " && " + shell_quote(gnuplot) + " states.gp 2>gnuplot.log";

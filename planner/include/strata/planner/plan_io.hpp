@@ -3,6 +3,7 @@
 #include <iosfwd>
 #include <string>
 
+#include "strata/geometry/types.hpp"
 #include "strata/planner/plan.hpp"
 #include "strata/planner/trajectory.hpp"
 
@@ -19,9 +20,12 @@ std::string trajectory_csv_header(int fingers);
 void write_trajectory_csv(std::ostream& out, const Trajectory& trajectory);
 
 /// Writes directory/states.dat and directory/states.gp and runs gnuplot on them to make
-/// directory/<png_name> (phi_x, phi_y, phi_z, p_x, p_y, p_z, u_1, v_1 against time).
+/// directory/<png_name> (phi_x, phi_y, phi_z, p_x, p_y, p_z, u_1, v_1, z_1 and every finger's
+/// contact state against time). u and v are labelled by `chart`: radians on the analytic
+/// surfaces' angular charts, chart units otherwise (none given: radians).
 /// Throws strata::Error if gnuplot is missing or fails. `stride` thins the samples (>= 1).
 void write_states_plot(const Trajectory& trajectory, const std::string& directory,
-                       const std::string& png_name = "states.png", int stride = 10);
+                       const std::string& png_name = "states.png", int stride = 10,
+                       const ChartDomain* chart = nullptr);
 
 }  // namespace strata
