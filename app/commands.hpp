@@ -9,5 +9,6 @@ void add_project_command(CLI::App& app);  // strata project
 void add_lift_command(CLI::App& app);     // strata lift
 void add_plan_command(CLI::App& app);     // strata plan     (app/plan_command.cpp)
 void add_demo_command(CLI::App& app);     // strata demo: the README's main job
+void add_view_commands(CLI::App& app);    // strata view, strata render (app/view_command.cpp)
 
 }  // namespace strata::app

@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   strata::app::add_lift_command(app);
   strata::app::add_plan_command(app);
   strata::app::add_demo_command(app);
+  strata::app::add_view_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

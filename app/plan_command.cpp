@@ -1,15 +1,18 @@
-// strata plan: Algorithm 1 end to end. Writes plan.json, trajectory.csv and states.png
-// into a directory that appears only when everything succeeded.
+// strata plan: Algorithm 1 end to end. Writes plan.json, trajectory.csv, hand.json, states.png
+// and the pictures (viewer.html, snapshots/, fig3.png: app/pictures.hpp) into a directory
+// that appears only when everything succeeded.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "commands.hpp"
 #include "output.hpp"
+#include "pictures.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/object.hpp"
 #include "strata/geometry/point_io.hpp"
@@ -86,7 +89,13 @@ void run_plan(const PlanOptions& o) {
   };
   write("plan.json", [&](std::ostream& out) { write_plan_json(out, plan, &trajectory); });
   write("trajectory.csv", [&](std::ostream& out) { write_trajectory_csv(out, trajectory); });
-  write_states_plot(trajectory, dir.path().string(), "states.png");
+  const std::optional<ChartDomain> chart = object->has_chart() ? std::optional(object->domain()) : std::nullopt;
+  write_states_plot(trajectory, dir.path().string(), "states.png", 10, chart ? &*chart : nullptr);
+  // The hand as planned, so that the run can be drawn (and re-drawn by strata view) later.
+  if (std::error_code ec; !std::filesystem::copy_file(hand.source, dir.path() / "hand.json", ec))
+    throw Error("cannot copy the hand file " + hand.source + " into " + dir.path().string());
+  write_run_pictures(dir.path(), load_run_scene(dir.path(), object.get()));
+  const bool fig3 = std::filesystem::exists(dir.path() / "fig3.png");  // only with a relocation
   dir.commit();
 
   const PlanSummary& s = plan.summary;
@@ -102,7 +111,8 @@ void run_plan(const PlanOptions& o) {
               trajectory.max_fk_error);
   std::printf("  planning %.1f ms, realisation at dt %.3g s: %zu samples in %.1f ms\n", 1e3 * s.planning_time,
               request.dt, trajectory.samples.size(), 1e3 * realise_time);
-  std::printf("  wrote %s/plan.json, trajectory.csv, states.png\n", o.out.c_str());
+  std::printf("  wrote %s/plan.json, trajectory.csv, hand.json, states.png,%s snapshots/, viewer.html\n",
+              o.out.c_str(), fig3 ? " fig3.png," : "");
 }
 
 }  // namespace

@@ -1,0 +1,115 @@
+#include "pictures.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <fstream>
+
+#include "browser.hpp"
+#include "strata/geometry/error.hpp"
+#include "viewer_page.hpp"
+
+namespace strata::app {
+namespace fs = std::filesystem;
+using nlohmann::json;
+namespace {
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+// What the picture at time t shows, from the full-rate trajectory: per finger z and contact.
+json scene_description(const RunScene& scene, double t, const std::string& label) {
+  std::size_t k = 0;
+  while (k + 1 < scene.samples.size() && scene.samples[k + 1].t <= t + 1e-9) ++k;
+  const RunSample& s = scene.samples[k];
+  json fingers = json::array();
+  for (std::size_t i = 0; i < s.z.size(); ++i)
+    fingers.push_back({{"finger", i + 1}, {"z", s.z[i]}, {"contact", static_cast<bool>(s.contact[i])}});
+  return {{"time", t}, {"sample_time", s.t}, {"label", label}, {"fingers", fingers}};
+}
+
+struct Shot {
+  double t;
+  std::string label;
+};
+
+// The paper's four snaps: start; the object turning held by all fingers; the first relocation
+// half done (object still); the first moment after it with every finger on the object again.
+std::vector<Shot> paper_snaps(const json& data) {
+  const json& segs = data["segments"];
+  const json& rels = data["relocations"];
+  std::vector<Shot> shots{{0.0, "initial configuration"}};
+  for (const json& s : segs)
+    if (s["object_moves"].get<bool>()) {
+      shots.push_back({0.5 * (s["t0"].get<double>() + s["t1"].get<double>()),
+                       "object turning (" + s["input"].get<std::string>() + "), " +
+                           std::to_string(s["contacts"].size()) + " contacts"});
+      break;
+    }
+  if (!rels.empty()) {
+    const json& r = rels[0];
+    const double t1 = r["t1"];
+    shots.push_back({0.5 * (r["t0"].get<double>() + t1),
+                     "finger " + std::to_string(r["finger"].get<int>()) + " relocating, object still"});
+    for (const json& s : segs)
+      if (s["t0"].get<double>() >= t1 - 1e-9 && s["relocation"].get<int>() == 0) {
+        shots.push_back({s["t0"].get<double>(), "all fingers in contact again"});
+        break;
+      }
+  }
+  const double end = data["samples"]["t"].back();
+  if (shots.size() < 4) shots.push_back({end, "final configuration"});
+  while (shots.size() < 4) shots.push_back({0.5 * end, ""});
+  return shots;
+}
+
+// One camera for all four snaps, as in the paper: facing the first relocating finger from a
+// little aside, so that its lifted path is in front of the object.
+View snap_view(const json& data) {
+  View v;
+  if (data["relocations"].empty()) return v;
+  const json& base = data["fingers"][data["relocations"][0]["finger"].get<int>() - 1]["base"];
+  v.azimuth = std::atan2(base[1].get<double>(), base[0].get<double>()) * 180 / std::numbers::pi - 30;
+  v.elevation = 25;
+  return v;
+}
+
+
+}  // namespace
+
+void write_viewer(const RunScene& scene, const fs::path& html) {
+  const std::string page = viewer_page(scene.data);
+  std::ofstream out(html, std::ios::binary);
+  out << page;
+  out.close();
+  if (!out) throw Error("cannot write " + html.string());
+}
+
+void render_page(const fs::path& page, double t, const std::optional<View>& view, const fs::path& png,
+                 const std::string& label, int fig3) {
+  std::string hash = "snapshot=1&t=" + number(t);
+  if (view) hash += "&az=" + number(view->azimuth) + "&el=" + number(view->elevation);
+  if (!label.empty()) hash += "&label=" + url_encode(label);
+  if (fig3 > 0) hash += "&fig3=" + std::to_string(fig3);
+  screenshot(page, hash, png);
+}
+
+
+void write_run_pictures(const fs::path& dir, const RunScene& scene) {
+  const fs::path html = dir / "viewer.html";
+  write_viewer(scene, html);
+  fs::create_directories(dir / "snapshots");
+  const std::vector<Shot> shots = paper_snaps(scene.data);
+  const View view = snap_view(scene.data);
+  for (std::size_t k = 0; k < shots.size(); ++k) {
+    const std::string name = "snap" + std::to_string(k + 1);
+    render_page(html, shots[k].t, view, dir / "snapshots" / (name + ".png"), shots[k].label);
+    std::ofstream(dir / "snapshots" / (name + ".json")) << scene_description(scene, shots[k].t, shots[k].label).dump(2) << '\n';
+  }
+  if (!scene.data["relocations"].empty()) render_page(html, 0, std::nullopt, dir / "fig3.png", "", 1);
+}
+
+}  // namespace strata::app
