@@ -6,11 +6,12 @@ set -euo pipefail
 # libcgal-demo ships CGAL's mesh data set (/usr/share/doc/libcgal-dev/data.tar.gz), which the
 # tests and benchmarks read; libcgal-dev alone does not have it.
 # libjs-three is inlined into viewer.html; chromium-headless-shell renders that page (software GL)
-# into the snapshots, fig3.png and `strata render`, and runs the viewer's browser test.
+# into the snapshots, fig3.png and `strata render`, and runs the viewer's browser test;
+# libpng-dev lets that test read the pictures back.
 packages=(cmake g++ make pkg-config git
   libcgal-dev libcgal-demo libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libembree-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libqhull-dev
-  gnuplot-nox libjs-three chromium-headless-shell)
+  gnuplot-nox libjs-three chromium-headless-shell libpng-dev)
 if [ "${STRATA_BENCH_DEPS:-0}" = 1 ]; then
   # libopen3d-dev (0.16) brings libfmt-dev and libeigen3-dev, which its CMake config needs;
   # it links the same system libembree3. Without it the Open3D rows are simply not built.

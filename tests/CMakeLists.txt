@@ -28,6 +28,13 @@ if(STRATA_BUILD_APP)
     add_dependencies(strata_cli_tests strata)
     target_compile_definitions(strata_cli_tests PRIVATE STRATA_EXE="$<TARGET_FILE:strata>")
   endif()
+  # The viewer in a real browser (chromium-headless-shell) and its PNGs (read with libpng).
+  find_package(PNG REQUIRED)
+  strata_add_test_suite(viewer LIBS nlohmann_json::nlohmann_json PNG::PNG)
+  if(TARGET strata_viewer_tests)
+    add_dependencies(strata_viewer_tests strata)
+    target_compile_definitions(strata_viewer_tests PRIVATE STRATA_EXE="$<TARGET_FILE:strata>")
+  endif()
 endif()
 
 # The installed package works for another project: install into the build tree,
