@@ -1,9 +1,13 @@
 #include "pictures.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <thread>
+#include <exception>
 #include <fstream>
+#include <functional>
 
 #include "browser.hpp"
 #include "strata/geometry/error.hpp"
@@ -104,12 +108,31 @@ void write_run_pictures(const fs::path& dir, const RunScene& scene) {
   fs::create_directories(dir / "snapshots");
   const std::vector<Shot> shots = paper_snaps(scene.data);
   const View view = snap_view(scene.data);
+  std::vector<std::function<void()>> jobs;
   for (std::size_t k = 0; k < shots.size(); ++k) {
     const std::string name = "snap" + std::to_string(k + 1);
-    render_page(html, shots[k].t, view, dir / "snapshots" / (name + ".png"), shots[k].label);
     std::ofstream(dir / "snapshots" / (name + ".json")) << scene_description(scene, shots[k].t, shots[k].label).dump(2) << '\n';
+    jobs.push_back([=] { render_page(html, shots[k].t, view, dir / "snapshots" / (name + ".png"), shots[k].label); });
   }
-  if (!scene.data["relocations"].empty()) render_page(html, 0, std::nullopt, dir / "fig3.png", "", 1);
+  if (!scene.data["relocations"].empty())
+    jobs.push_back([=] { render_page(html, 0, std::nullopt, dir / "fig3.png", "", 1); });
+  // A browser start is mostly waiting, not computing: three at a time halve the wall time.
+  std::atomic<std::size_t> next = 0;
+  std::vector<std::exception_ptr> failures(jobs.size());
+  std::vector<std::thread> workers;
+  for (int w = 0; w < 3; ++w)
+    workers.emplace_back([&] {
+      for (std::size_t j; (j = next++) < jobs.size();) {
+        try {
+          jobs[j]();
+        } catch (...) {
+          failures[j] = std::current_exception();
+        }
+      }
+    });
+  for (std::thread& t : workers) t.join();
+  for (const std::exception_ptr& e : failures)
+    if (e) std::rethrow_exception(e);
 }
 
 }  // namespace strata::app

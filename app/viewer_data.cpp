@@ -144,25 +144,28 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
     for (int i = 0; i < F; ++i) s.z.push_back(csv.rows[k][fc[i].z]), s.contact.push_back(csv.rows[k][fc[i].contact] != 0);
   }
 
-  // Segments, with the relocations they belong to: a run of segments during which the same
-  // finger is off the object is one relocation.
+  // Segments, with the relocations they belong to. A relocation is the free finger's lift (a
+  // z_i flow), its moves and its descent (z_i again): the same finger may relocate twice in a row.
   json segments = json::array(), relocations = json::array();
   const json& plan_relocations = plan.value("relocations", json::array());
-  int current_finger = 0;
+  int current_finger = 0, z_flows = 0;
   for (const json& s : plan.at("segments")) {
     std::vector<int> contacts = s.at("contacts").get<std::vector<int>>();
     int free_finger = 0;
     if (static_cast<int>(contacts.size()) < F)
       for (int i = 1; i <= F; ++i)
         if (std::find(contacts.begin(), contacts.end(), i) == contacts.end()) free_finger = i;
-    if (free_finger && free_finger != current_finger) {
+    const std::string input = s.value("input", "");
+    const bool z_flow = free_finger && input == "z_" + std::to_string(free_finger);
+    if (free_finger && (free_finger != current_finger || (z_flow && z_flows >= 2))) {
+      z_flows = 0;
       const std::size_t k = relocations.size();
       const json eps = k < plan_relocations.size() ? plan_relocations[k].value("epsilon", json(nullptr)) : json(nullptr);
       relocations.push_back({{"finger", free_finger}, {"t0", s.at("t0")}, {"t1", s.at("t1")}, {"epsilon", eps}});
     }
     if (free_finger) relocations.back()["t1"] = s.at("t1");
+    z_flows += z_flow;
     current_finger = free_finger;
-    const std::string input = s.value("input", "");
     segments.push_back({{"t0", s.at("t0")}, {"t1", s.at("t1")}, {"input", input}, {"contacts", contacts},
                         {"object_moves", object_input(input)},
                         {"relocation", free_finger ? static_cast<int>(relocations.size()) : 0}});
