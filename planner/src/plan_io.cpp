@@ -216,10 +216,10 @@ void write_states_plot(const Trajectory& traj, const std::string& directory, con
           "# Contact state: finger i's line is at i while it touches the object, at i - 0.5 while free.\n"
           "set ylabel 'contact (high = touching)' noenhanced\n"
           "set yrange [0.3:"
-       << traj.fingers + 0.5
+       << traj.fingers + 1.2
        << "]\n"
           "set ytics 1\n"
-          "set key below horizontal\n"
+          "set key top center horizontal\n"
           "plot for [i=1:"
        << traj.fingers
        << "] 'states.dat' using 1:(i - 0.5 + 0.5 * column(10 + i)) with steps lw 2 title sprintf('finger %d', i)\n"

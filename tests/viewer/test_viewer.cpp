@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <png.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -210,6 +211,32 @@ TEST(Viewer, PlanFailsCleanlyWithoutTheBrowser) {
                "/nonexistent"},
               dir.path);
   EXPECT_FALSE(fs::exists(dir.path / "run"));
+}
+
+TEST(Viewer, LargeRunPageStaysSmallAndKeepsEverySegmentBoundary) {
+  // The paper's task at 1 ms: about 43k samples, decimated into the page.
+  require_browser();
+  ScratchDir dir;
+  const RunResult plan = run_strata("plan --out run", dir.path);
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  const std::string page = slurp(dir.path / "run" / "viewer.html");
+  EXPECT_LT(page.size(), 10u << 20);
+  const std::string open = "<script id=\"strata-data\" type=\"application/json\">";
+  const auto a = page.find(open) + open.size();
+  const nlohmann::json data = nlohmann::json::parse(page.substr(a, page.find("</script>", a) - a));
+  const std::vector<double> t = data["samples"]["t"].get<std::vector<double>>();
+  EXPECT_GT(nlohmann::json::parse(slurp(dir.path / "run" / "plan.json"))["summary"]["samples"].get<std::size_t>(), 40000u);
+  EXPECT_LT(t.size(), 8000u);
+  // Every boundary lies between two kept samples one sampling period apart.
+  for (const auto& s : data["segments"]) {
+    const double t0 = s["t0"];
+    const auto above = std::lower_bound(t.begin(), t.end(), t0 - 1e-12);
+    ASSERT_NE(above, t.end());
+    const double before = above == t.begin() ? *above : *(above - 1);
+    EXPECT_LE(*above - before, 1.5e-3) << "segment boundary at t = " << t0;
+  }
+  // The page counts relocations as the plan does ("relocation 3 of 16").
+  EXPECT_EQ(data["relocations"].size(), nlohmann::json::parse(slurp(dir.path / "run" / "plan.json"))["relocations"].size());
 }
 
 }  // namespace
