@@ -50,7 +50,7 @@ std::string chart_unit(double lo, double hi) {
   const double span = hi - lo;
   if (std::abs(span - std::numbers::pi) < 1e-9 || std::abs(span - 2 * std::numbers::pi) < 1e-9) return "[rad]";
   char buf[64];
-  std::snprintf(buf, sizeof buf, "[chart,_%g..%g]", lo, hi);  // no blank: gnuplot's word() splits on them
+  std::snprintf(buf, sizeof buf, "[chart:%g..%g]", lo, hi);  // no blank: gnuplot's word() splits on them
   return buf;
 }
 
