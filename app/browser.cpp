@@ -1,5 +1,6 @@
 #include "browser.hpp"
 
+#include <cctype>
 #include <cstdlib>
 #include <fstream>
 #include <unistd.h>

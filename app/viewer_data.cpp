@@ -174,7 +174,9 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
 
   // Decimation: a uniform stride, plus both samples on either side of every segment boundary
   // and of every change of contact, so that the motion between kept samples stays one flow.
-  const std::size_t stride = std::max<std::size_t>(1, (n + max_frames - 1) / std::max<std::size_t>(1, max_frames / 2));
+  // Half the budget goes to the uniform stride, the rest is for the boundaries.
+  const std::size_t uniform = std::max<std::size_t>(1, max_frames / 2);
+  const std::size_t stride = (n + uniform - 1) / uniform;
   std::vector<int> seg_of(n);
   for (std::size_t k = 0, j = 0; k < n; ++k) {
     while (j + 1 < segments.size() && scene.samples[k].t > segments[j]["t1"].get<double>() + 1e-12) ++j;
@@ -189,7 +191,7 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
   }
 
   json t = json::array(), p = json::array(), q = json::array(), fingers_s = json::array();
-  std::vector<json> j3(F, json::array()), tip(F, json::array());
+  std::vector<json> j2(F, json::array()), j3(F, json::array()), tip(F, json::array());
   Eigen::Quaterniond previous(1, 0, 0, 0);
   for (std::size_t k : kept) {
     const std::vector<double>& row = csv.rows[k];
@@ -205,11 +207,12 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
     for (int i = 0; i < F; ++i) {
       const JointVec qi(row[fc[i].q[0]], row[fc[i].q[1]], row[fc[i].q[2]]);
       const FingerFrames frames = joint_frames(hand.fingers[i], qi);
+      for (int c = 0; c < 3; ++c) j2[i].push_back(r4(frames.frames[1].translation()[c]));
       for (int c = 0; c < 3; ++c) j3[i].push_back(r4(frames.frames[2].translation()[c]));
       for (int c = 0; c < 3; ++c) tip[i].push_back(r4(row[fc[i].tip[c]]));
     }
   }
-  for (int i = 0; i < F; ++i) fingers_s.push_back({{"j3", j3[i]}, {"tip", tip[i]}});
+  for (int i = 0; i < F; ++i) fingers_s.push_back({{"j2", j2[i]}, {"j3", j3[i]}, {"tip", tip[i]}});
 
   // Each relocation's span in kept samples and, with the object at hand, the orthogonal
   // projection of the free fingertip on the surface (Fig. 3).
@@ -255,10 +258,9 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
     for (int c = 0; c < 3; ++c) indices.push_back(f[c]);
   json fingers = json::array();
   for (const Finger& f : hand.fingers) {
-    const Eigen::Vector3d joint2 = f.base_position + f.l0 * f.base_rotation.col(2);
     lo = lo.cwiseMin(f.base_position), hi = hi.cwiseMax(f.base_position);
-    fingers.push_back({{"name", f.name}, {"base", arr3(f.base_position)}, {"joint2", arr3(joint2)},
-                       {"tip_radius", f.tip_radius}, {"link_radius", 0.0}});
+    fingers.push_back({{"name", f.name}, {"base", arr3(f.base_position)}, {"tip_radius", f.tip_radius},
+                       {"link_radius", 0.0}});  // 0: the page picks a radius from the scene's size
   }
   const Eigen::Vector3d center = 0.5 * (lo + hi);
   const json& summary = plan.value("summary", json::object());
