@@ -40,19 +40,22 @@ struct Shot {
   std::string label;
 };
 
-// The paper's four snaps: start; the object turning held by all fingers; the first relocation
-// half done (object still); the first moment after it with every finger on the object again.
+// The paper's four snaps: start; the object turning held by all fingers (the last flow before
+// the first relocation); the first relocation half done (object still); the first moment after
+// it with every finger on the object again.
 std::vector<Shot> paper_snaps(const json& data) {
   const json& segs = data["segments"];
   const json& rels = data["relocations"];
   std::vector<Shot> shots{{0.0, "initial configuration"}};
+  // The object flow just before the first relocation: by then the object has visibly turned.
+  const double first_relocation = rels.empty() ? 1e300 : rels[0]["t0"].get<double>();
+  const json* turning = nullptr;
   for (const json& s : segs)
-    if (s["object_moves"].get<bool>()) {
-      shots.push_back({0.5 * (s["t0"].get<double>() + s["t1"].get<double>()),
-                       "object turning (" + s["input"].get<std::string>() + "), " +
-                           std::to_string(s["contacts"].size()) + " contacts"});
-      break;
-    }
+    if (s["object_moves"].get<bool>() && (!turning || s["t1"].get<double>() <= first_relocation + 1e-9)) turning = &s;
+  if (turning)
+    shots.push_back({0.5 * ((*turning)["t0"].get<double>() + (*turning)["t1"].get<double>()),
+                     "object turning (" + (*turning)["input"].get<std::string>() + "), " +
+                         std::to_string((*turning)["contacts"].size()) + " contacts"});
   if (!rels.empty()) {
     const json& r = rels[0];
     const double t1 = r["t1"];
