@@ -81,6 +81,14 @@ void check_page_in_browser(const fs::path& run) {
   const std::string log = slurp(tmp.path / "dom.log");
   EXPECT_EQ(log.find("Uncaught"), std::string::npos) << log.substr(0, 2000);
 
+  // Playback runs (requestAnimationFrame under virtual time) and raises no error.
+  const std::string played = headless("--virtual-time-budget=3000 --dump-dom", url + "#play=1&speed=8", tmp.path / "play.log");
+  const auto at = played.find("data-strata-time=\"");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_GT(std::stod(played.substr(at + 18)), 1.0) << "playback did not advance";
+  EXPECT_NE(played.find("data-strata-status=\"ready\""), std::string::npos);
+  EXPECT_EQ(slurp(tmp.path / "play.log").find("Uncaught"), std::string::npos);
+
   // The interactive page itself (no snapshot mode) draws a scene, not a blank canvas.
   headless("--window-size=1024,768 --virtual-time-budget=10000 --screenshot='" + (tmp.path / "page.png").string() + "'",
            url, tmp.path / "shot.log");
