@@ -102,6 +102,20 @@ Hand run_hand(const fs::path& dir, const json& inputs) {
   return hand;
 }
 
+// Each finger's "link_radius" in the hand file, 0 where absent (the page then picks one from the
+// scene's size). Read from the JSON itself: Finger has no such member (yet).
+std::vector<double> link_radii(const Hand& hand) {
+  std::vector<double> r(hand.fingers.size(), 0.0);
+  std::ifstream in(hand.source);
+  const json doc = json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!doc.is_object() || !doc.contains("fingers") || !doc["fingers"].is_array()) return r;
+  for (std::size_t i = 0; i < r.size() && i < doc["fingers"].size(); ++i) {
+    const json& f = doc["fingers"][i];
+    if (f.is_object() && f.contains("link_radius") && f["link_radius"].is_number()) r[i] = f["link_radius"].get<double>();
+  }
+  return r;
+}
+
 json arr3(const Eigen::Vector3d& v) { return {r4(v.x()), r4(v.y()), r4(v.z())}; }
 
 bool object_input(const std::string& input) { return input.rfind("p_", 0) == 0 || input.rfind("phi_", 0) == 0; }
@@ -257,10 +271,12 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
   for (const auto& f : mesh.faces)
     for (int c = 0; c < 3; ++c) indices.push_back(f[c]);
   json fingers = json::array();
-  for (const Finger& f : hand.fingers) {
+  const std::vector<double> radii = link_radii(hand);
+  for (int i = 0; i < F; ++i) {
+    const Finger& f = hand.fingers[i];
     lo = lo.cwiseMin(f.base_position), hi = hi.cwiseMax(f.base_position);
     fingers.push_back({{"name", f.name}, {"base", arr3(f.base_position)}, {"tip_radius", f.tip_radius},
-                       {"link_radius", 0.0}});  // 0: the page picks a radius from the scene's size
+                       {"link_radius", radii[i]}});
   }
   const Eigen::Vector3d center = 0.5 * (lo + hi);
   const json& summary = plan.value("summary", json::object());
