@@ -1,13 +1,14 @@
 #include "pictures.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
-#include <thread>
 #include <exception>
 #include <fstream>
 #include <functional>
+#include <numbers>
+#include <thread>
 
 #include "browser.hpp"
 #include "strata/geometry/error.hpp"
@@ -43,7 +44,8 @@ struct Shot {
 // The paper's four snaps: start; the object turning held by all fingers (the last flow before
 // the first relocation); the first relocation half done (object still); the first moment after
 // it with every finger on the object again.
-std::vector<Shot> paper_snaps(const json& data) {
+std::vector<Shot> paper_snaps(const RunScene& scene) {
+  const json& data = scene.data;
   const json& segs = data["segments"];
   const json& rels = data["relocations"];
   std::vector<Shot> shots{{0.0, "initial configuration"}};
@@ -61,9 +63,11 @@ std::vector<Shot> paper_snaps(const json& data) {
     const double t1 = r["t1"];
     shots.push_back({0.5 * (r["t0"].get<double>() + t1),
                      "finger " + std::to_string(r["finger"].get<int>()) + " relocating, object still"});
-    for (const json& s : segs)
-      if (s["t0"].get<double>() >= t1 - 1e-9 && s["relocation"].get<int>() == 0) {
-        shots.push_back({s["t0"].get<double>(), "all fingers in contact again"});
+    // The first sample at or after the relocation's end with every finger touching: at the
+    // boundary itself the last descent sample may still be a hair above the surface.
+    for (const RunSample& s : scene.samples)
+      if (s.t >= t1 - 1e-9 && std::all_of(s.contact.begin(), s.contact.end(), [](bool c) { return c; })) {
+        shots.push_back({s.t, "all fingers in contact again"});
         break;
       }
   }
@@ -109,7 +113,7 @@ void write_run_pictures(const fs::path& dir, const RunScene& scene) {
   const fs::path html = dir / "viewer.html";
   write_viewer(scene, html);
   fs::create_directories(dir / "snapshots");
-  const std::vector<Shot> shots = paper_snaps(scene.data);
+  const std::vector<Shot> shots = paper_snaps(scene);
   const View view = snap_view(scene.data);
   std::vector<std::function<void()>> jobs;
   for (std::size_t k = 0; k < shots.size(); ++k) {

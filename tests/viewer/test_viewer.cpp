@@ -119,9 +119,11 @@ void check_snapshots(const fs::path& run) {
   }
   EXPECT_EQ(distinct.size(), 4u) << "two snapshots are the same picture";
 
-  // Snap 1: every finger on the object. Snap 3, a relocation: one finger lifted off it.
-  const nlohmann::json snap1 = nlohmann::json::parse(slurp(run / "snapshots" / "snap1.json"));
-  for (const auto& f : snap1["fingers"]) EXPECT_TRUE(f["contact"].get<bool>()) << snap1.dump();
+  // Snaps 1, 2 and 4: every finger on the object. Snap 3, a relocation: one finger lifted off it.
+  for (const char* all_on : {"snap1.json", "snap2.json", "snap4.json"}) {
+    const nlohmann::json snap = nlohmann::json::parse(slurp(run / "snapshots" / all_on));
+    for (const auto& f : snap["fingers"]) EXPECT_TRUE(f["contact"].get<bool>()) << all_on << ": " << snap.dump();
+  }
   const nlohmann::json snap3 = nlohmann::json::parse(slurp(run / "snapshots" / "snap3.json"));
   int free = 0;
   for (const auto& f : snap3["fingers"])
