@@ -317,13 +317,14 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
       // The object is still: the links' move since the previous sample widens the clearance.
       const Finger& ff = ctx.hand.fingers[static_cast<std::size_t>(finger)];
       ClearanceRule rule = moved_between(finger_links(ff, q_prev), pose.p, pose.R, finger_links(ff, q_new), pose.p, pose.R);
+      // How far any point of this finger moved (the others stand still): its chain points' largest move.
+      const double motion = *std::max_element(rule.moved.begin(), rule.moved.end());
       // On the lift and the descent the fingertip runs along the lift fibre, away from the surface
       // or down to the contact: its own move does not narrow its clearance.
       if (!leg) rule.moved[3] = 0;
       rule.tip_gap = leg ? 0.5 * ctx.request.lift_height : -1.0;
       if (!ctx.clears_object(finger, pose, q_new, rule, ball)) return false;
       if (others == nullptr) return true;
-      const double motion = (q_new - q_prev).cwiseAbs().sum() * (f.l0 + f.l1 + f.l2);
       for (int j = 0; j < ctx.fingers; ++j)
         if (j != finger && !ctx.clears_finger(finger, q_new, j, (*others)[static_cast<std::size_t>(j)], motion))
           return false;

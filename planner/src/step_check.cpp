@@ -54,10 +54,14 @@ StepCheck check_step(const PlannerContext& ctx, const Pose& start, const std::ve
       for (int j = i + 1; j < ctx.fingers; ++j) {
         const std::size_t a = static_cast<std::size_t>(i), b = static_cast<std::size_t>(j);
         if (reached[a] <= k || reached[b] <= k) continue;
+        // How far any point of the finger moved in the palm frame since the previous pose: its
+        // chain points' largest move (a link point's move is affine along the link).
         auto motion = [&](std::size_t f) {
           const Finger& fi = ctx.hand.fingers[f];
-          const JointVec& prev = k == 0 ? q[f] : q_at[f][k - 1];
-          return (q_at[f][k] - prev).cwiseAbs().sum() * (fi.l0 + fi.l1 + fi.l2);
+          const FingerLinks now = finger_links(fi, q_at[f][k]), then = finger_links(fi, k == 0 ? q[f] : q_at[f][k - 1]);
+          double m = 0;
+          for (std::size_t c = 0; c < 4; ++c) m = std::max(m, (now.points[c] - then.points[c]).norm());
+          return m;
         };
         if (!ctx.clears_finger(i, q_at[a][k], j, q_at[b][k], motion(a) + motion(b))) {
           if (earliest < 0 || static_cast<int>(k) < earliest)
