@@ -109,7 +109,8 @@ FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3
   if (rule.tip_gap >= 0) {
     const double d = object.project(tip, ProjectionMode::closest).coords.z;
     ++out.evaluations;
-    if (d < finger.tip_radius + rule.tip_gap - tolerance) return {false, 3, d, tip, out.evaluations};
+    // Plus its own move since the previous sample: the way there stays at >= tip_gap too.
+    if (d < finger.tip_radius + rule.tip_gap + rule.moved[3] - tolerance) return {false, 3, d, tip, out.evaluations};
   }
   // Chain distance of each chain point from the fingertip centre, and its threshold.
   const double from_tip[4] = {finger.l0 + finger.l1 + finger.l2, finger.l1 + finger.l2, finger.l2, 0.0};

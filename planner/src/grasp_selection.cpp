@@ -322,7 +322,9 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
       // On the lift and the descent the fingertip runs along the lift fibre, away from the surface
       // or down to the contact: its own move does not narrow its clearance.
       if (!leg) rule.moved[3] = 0;
-      rule.tip_gap = leg ? 0.5 * ctx.request.lift_height : -1.0;
+      // h/2, plus 5 % of h for the curve of the lifted path between two samples (the margin from
+      // moved[] covers their chord).
+      rule.tip_gap = leg ? 0.55 * ctx.request.lift_height : -1.0;
       if (!ctx.clears_object(finger, pose, q_new, rule, ball)) return false;
       if (others == nullptr) return true;
       for (int j = 0; j < ctx.fingers; ++j)

@@ -100,7 +100,9 @@ void RelocationPhase::append_flows(int i, const RelocationChoice& choice, int id
   // A chart leg lasts long enough for the fingertip's peak speed to stay below
   // kMaxFreeTipSpeed at the leg's stretch (longer only on charts that squeeze the surface).
   auto leg_floor = [&](double delta, double stretch) {
-    return peak_rate(r.time_scaling) * std::abs(delta) * stretch / kMaxFreeTipSpeed;
+    // 10 % below the cap: the stretch is sampled (chords <= kStretchGap), and high above a mesh
+    // the sampled value can miss some of it (cow.off at h = 0.2: 6.5 % measured).
+    return peak_rate(r.time_scaling) * std::abs(delta) * stretch / (kMaxFreeTipSpeed / 1.1);
   };
   b_.add(zc, h, holding, -1, id, joints_at(from, h));
   // The chart legs (u then v, v then u, or a staircase): each moves one coordinate.

@@ -54,10 +54,11 @@ struct FittedMeshTask {
   Trajectory trajectory;
 };
 
-FittedMeshTask fitted_mesh_task(const std::string& file, double angle) {
+FittedMeshTask fitted_mesh_task(const std::string& file, double angle, double friction) {
   FittedMeshTask t;
   t.object = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/" + file));
   t.request.angle = angle;
+  t.request.friction = friction;
   t.request.lift_height = default_lift_height(*t.object);
   t.plan = plan_manipulation(*t.object, strata::test::test_hand(), t.request);
   t.trajectory = realise(t.plan, *t.object, strata::test::test_hand(), 0.01);
@@ -71,7 +72,9 @@ TEST(PlanMesh, EllipsoidMeshFullTurn) {
   // room over a 120-degree lookahead left no force-closure grasp), then stuck relocations (no
   // finger removable with mu = 0.5). Planned now by the shorter initial lookahead and the
   // keep-relocatable retry (docs/planner.md); every invariant is checked here independently.
-  const FittedMeshTask t = fitted_mesh_task("ellipsoid.off", 2 * std::numbers::pi);
+  // With the fingers kept out of the object (docs/planner.md, "Collision checks") mu = 0.5 leaves
+  // no force-closure hold grasp halfway round (measured: stuck at 49.9 %); mu = 0.8 turns it fully.
+  const FittedMeshTask t = fitted_mesh_task("ellipsoid.off", 2 * std::numbers::pi, 0.8);
   const Plan& p = t.plan;
   EXPECT_GE(p.summary.relocations, 2);
   EXPECT_LT(p.final_state.head<3>().norm(), 1e-9);

@@ -72,7 +72,7 @@ struct FingerClearance {
 struct ClearanceRule {
   std::array<double, 4> moved{};  ///< how far each chain point moved (object frame) since the previous sample
   double spread = 0;              ///< extra widening per unit chain distance from the fingertip (a look-ahead budget)
-  double tip_gap = -1;  ///< the fingertip centre at >= tip_radius + tip_gap; < 0: not checked (on the surface)
+  double tip_gap = -1;  ///< the fingertip centre at >= tip_radius + tip_gap + moved[3]; < 0: not checked (on the surface)
 };
 
 /// The rule for a finger that went from links `before` (object at p0, R0) to `after` (p1, R1):
