@@ -31,6 +31,7 @@ struct PlanOptions {
          dt = PlanRequest{}.dt;
   std::string cubic_or_quintic = "quintic";
   bool height_given = false;
+  bool no_pictures = false;
 };
 
 // "X,Y,Z" -> vector, with the option's name in the message.
@@ -91,7 +92,7 @@ void run_plan(const PlanOptions& o) {
   // The hand as planned, so that the run can be drawn (and re-drawn by strata view) later.
   if (std::error_code ec; !std::filesystem::copy_file(hand.source, dir.path() / "hand.json", ec))
     throw Error("cannot copy the hand file " + hand.source + " into " + dir.path().string());
-  write_run_pictures(dir.path(), load_run_scene(dir.path(), object.get()));
+  if (!o.no_pictures) write_run_pictures(dir.path(), load_run_scene(dir.path(), object.get()));
   const bool fig3 = std::filesystem::exists(dir.path() / "fig3.png");  // only with a relocation
   dir.commit();
 
@@ -109,8 +110,8 @@ void run_plan(const PlanOptions& o) {
   std::printf("  planning %.1f ms (%ld collision checks, %ld distance queries), realisation at dt %.3g s: %zu samples in %.1f ms\n",
               1e3 * s.planning_time, s.collision_checks, s.distance_queries, request.dt, trajectory.samples.size(),
               1e3 * realise_time);
-  std::printf("  wrote %s/plan.json, trajectory.csv, hand.json, states.png,%s snapshots/, viewer.html\n",
-              o.out.c_str(), fig3 ? " fig3.png," : "");
+  std::printf("  wrote %s/plan.json, trajectory.csv, hand.json, states.png%s\n", o.out.c_str(),
+              o.no_pictures ? "" : fig3 ? ", fig3.png, snapshots/, viewer.html" : ", snapshots/, viewer.html");
 }
 
 }  // namespace
@@ -129,6 +130,7 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--timing", o->cubic_or_quintic, "time scaling of every flow: quintic | cubic")->capture_default_str();
   cmd->add_option("--fit", o->fit, "scale the object to the hand: auto (meshes only) | on | off")->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
+  cmd->add_flag("--no-pictures", o->no_pictures, "skip viewer.html, snapshots/ and fig3.png (no browser needed)");
   CLI::Option* height = cmd->get_option("--height");
   cmd->callback([o, height] {
     o->height_given = height->count() > 0;

@@ -26,8 +26,11 @@ constexpr double kMaxTipGap = 2 * kLengthResolution;  // and at most half the li
 constexpr int kMaxTipSplits = 12;
 // Relocation staircase (surface-spread candidates): one waypoint every this much in space.
 constexpr double kChordStep = 2 * kLengthResolution;
-// The stretch of a leg (duration floor) is measured on chords at most this long.
-constexpr double kStretchGap = 0.5 * kLengthResolution;
+// The stretch of a leg (duration floor) is measured on chords at most this long (halving at most
+// kMaxStretchSplits times): high above a mesh the lifted surface bends at every edge, and longer
+// chords missed a third of the stretch (cow.off at h = 0.2: tips at 5.4 for a cap of 4).
+constexpr double kStretchGap = 0.1 * kLengthResolution;
+constexpr int kMaxStretchSplits = 16;
 // Rounds of the graded search (initial_grasp with thorough = true).
 constexpr int kWideRounds = 8;
 
@@ -278,7 +281,7 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
       // while the chord is longer than kStretchGap, so that a stretch concentrated inside the
       // interval is seen.
       auto stretch_of = [&](auto&& self, double t0, double t1, const Vec3& p0, const Vec3& p1, int depth) -> double {
-        if (depth >= kMaxTipSplits || (p1 - p0).norm() <= kStretchGap) return (p1 - p0).norm() / ((t1 - t0) * length);
+        if (depth >= kMaxStretchSplits || (p1 - p0).norm() <= kStretchGap) return (p1 - p0).norm() / ((t1 - t0) * length);
         const double tm = 0.5 * (t0 + t1);
         const Vec3 pm = ctx.tip(finger, a + (b - a) * tm, h);
         return std::max(self(self, t0, tm, p0, pm, depth + 1), self(self, tm, t1, pm, p1, depth + 1));
