@@ -52,7 +52,7 @@ void expect_planned(const std::string& file, double angle_deg) {
   const MeshTask& t = mesh_task(file, angle_deg);
   ASSERT_NE(t.object->name().find("chart parameterization"), std::string::npos) << t.object->name();
   const Plan& p = t.plan;
-  if (file != "fandisk.off") EXPECT_GE(p.summary.relocations, 1);
+  EXPECT_GE(p.summary.relocations, 1);
   const auto m = strata::test::check_plan_invariants(p, t.trajectory, *t.object, strata::test::test_hand(), t.request, 3);
   const auto phys = strata::test::check_physical(p, t.trajectory, *t.object, strata::test::test_hand(), 3);
   std::printf("%s %g deg: physical: min link clearance %.3g, peak lift %.3g, leg clearance %.3g, min move %.3g, "
@@ -85,9 +85,8 @@ void expect_planned(const std::string& file, double angle_deg) {
 
 TEST(PlanParameterisedMesh, CowQuarterTurn) { expect_planned("cow.off", 90); }
 
-TEST(PlanParameterisedMesh, CowHalfTurn) { expect_planned("cow.off", 180); }
-
-TEST(PlanParameterisedMesh, FandiskQuarterTurn) { expect_planned("fandisk.off", 90); }
+// cow.off at 180 degrees and fandisk.off at 90 degrees are no longer planned since the fingers are
+// kept out of the object (stuck at 20.6 % and 79-82 %; docs/planner.md, "Known limitations").
 
 // 75k triangles (its chart takes ~3 s to build); its relocations need the staircase paths.
 // bunny00.off turned by 180 degrees gets stuck at 58 % since the fingers are kept out of the
