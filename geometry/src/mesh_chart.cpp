@@ -260,9 +260,9 @@ int MeshChart::orientation() const { return impl_->orientation; }
 double MeshChart::covered_area() const { return impl_->covered_area; }
 
 Vec2 MeshChart::uv(int face, const Vec3& b) const {
-  require(face >= 0 && face < static_cast<int>(impl_->uv.size()),
-          "face " + std::to_string(face) + " is not a face of the chart (" + std::to_string(impl_->uv.size()) +
-              " faces)");
+  if (face < 0 || face >= static_cast<int>(impl_->uv.size()))  // message built only on failure (hot path)
+    throw Error("face " + std::to_string(face) + " is not a face of the chart (" + std::to_string(impl_->uv.size()) +
+                " faces)");
   const Tri& t = impl_->uv[face];
   Vec2 p = b[0] * t[0] + b[1] * t[1] + b[2] * t[2];
   const ChartDomain& d = impl_->domain;

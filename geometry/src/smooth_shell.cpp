@@ -176,12 +176,13 @@ SmoothShell& SmoothShell::operator=(SmoothShell&&) noexcept = default;
 
 Lifted SmoothShell::lift(int face, const Vec3& barycentric, double z) const {
   const Impl& m = *impl_;
-  require(face >= 0 && face < static_cast<int>(m.mesh.faces.size()),
-          "smooth lift: face " + std::to_string(face) + " is not in [0, " +
-              std::to_string(m.mesh.faces.size()) + ")");
+  // The messages are built only on failure: this is the planner's hot path (fingertip lifts).
+  if (face < 0 || face >= static_cast<int>(m.mesh.faces.size()))
+    throw Error("smooth lift: face " + std::to_string(face) + " is not in [0, " + std::to_string(m.mesh.faces.size()) +
+                ")");
   require(barycentric.allFinite() && std::isfinite(z), "smooth lift: barycentric coordinates and z must be finite");
-  require(std::abs(barycentric.sum() - 1) <= 1e-9 && barycentric.minCoeff() >= -1e-9,
-          "smooth lift: barycentric coordinates must be >= 0 and sum to 1, got " + fmt_point(barycentric));
+  if (!(std::abs(barycentric.sum() - 1) <= 1e-9 && barycentric.minCoeff() >= -1e-9))
+    throw Error("smooth lift: barycentric coordinates must be >= 0 and sum to 1, got " + fmt_point(barycentric));
   const auto& t = m.mesh.faces[face];
   Lifted out;
   Vec3 n = Vec3::Zero();
@@ -192,7 +193,7 @@ Lifted SmoothShell::lift(int face, const Vec3& barycentric, double z) const {
   // x = sum b_k (v_k + z n_k) = x(b) + z N(b): linear in b for fixed z.
   out.point = out.surface_point + z * n;
   const double len = n.norm();
-  require(len > 0, "smooth lift: the interpolated normal vanishes on face " + std::to_string(face));
+  if (!(len > 0)) throw Error("smooth lift: the interpolated normal vanishes on face " + std::to_string(face));
   out.normal = n / len;
   out.face = face;
   return out;

@@ -228,6 +228,11 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
       min_eps = std::min(min_eps, phase.min_epsilon());
       min_margin = std::min(min_margin, phase.min_margin());
     }
+    // The search budget is counted over every attempt (work: the ones before this one).
+    if (static_cast<double>(work.queries + ctx.distance_queries.load()) > r.max_distance_queries)
+      throw Error("search budget exhausted: " + stuck_message(ctx, b, chk, remaining) + " (the planner used its " +
+                  std::to_string(static_cast<long>(r.max_distance_queries)) +
+                  " distance queries; PlanRequest::max_distance_queries raises the budget)");
     // Relocation phases that do not let the step through are retried twice, then the step is halved.
     if (relocated && ++stalls <= 2) continue;
     stalls = 0;

@@ -112,7 +112,8 @@ PlannerContext::PlannerContext(const Object& o, const Hand& h, const PlanRequest
 SurfaceSample PlannerContext::surface(const Vec2& uv) const {
   const SurfaceCoords c = normalize_coords(domain, {uv.x(), uv.y(), 0.0});
   const Lifted l = object.lift(c, ProjectionMode::smooth);
-  require(l.point.allFinite() && l.normal.allFinite(), "object '" + object.name() + "' lifted a non-finite point");
+  // Not require(): the message (the object's name formats numbers) would be built on every call.
+  if (!l.point.allFinite() || !l.normal.allFinite()) throw Error("object '" + object.name() + "' lifted a non-finite point");
   return {uv, l.point, l.normal, contact_ball(object, l.point)};
 }
 

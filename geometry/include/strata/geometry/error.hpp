@@ -18,4 +18,9 @@ inline void require(bool condition, const std::string& message) {
   if (!condition) throw Error(message);
 }
 
+/// The same for a literal message: no std::string is built unless the check fails (hot paths).
+inline void require(bool condition, const char* message) {
+  if (!condition) throw Error(message);
+}
+
 }  // namespace strata

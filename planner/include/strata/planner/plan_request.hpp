@@ -35,6 +35,11 @@ struct PlanRequest {
   double chart_speed = 2.0;           ///< peak speed of u and v flows (chart units/s)
   double min_segment_duration = 0.05; ///< shortest flow (s)
   double dt = 1e-3;                   ///< sampling period of the realised trajectory (s)
+
+  // Search budget: the planner gives up (strata::Error, "search budget") once its collision checks
+  // have used this many object distance queries, over all its attempts. Deterministic, unlike a
+  // time limit; the default task uses ~2.2 M, a stuck mesh plan would otherwise search for minutes.
+  double max_distance_queries = 2e7;
 };
 
 /// Checks the parts of a request that do not depend on the object or the hand (finite
