@@ -39,8 +39,12 @@ std::uint64_t morton_key(const Vec3& p, const Box3& box) {
   return key;
 }
 
+// Beyond kMaxCoordinate squared distances overflow to infinity and every face ties.
+bool valid_point(const Vec3& p) { return p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxCoordinate; }
+
 void check_point(const Vec3& p) {
-  if (!p.allFinite()) throw Error("mesh projection: the query point has a non-finite coordinate");
+  if (!valid_point(p))
+    throw Error("mesh projection: the query point has a coordinate that is not finite or above 1e18 in magnitude");
 }
 
 }  // namespace
@@ -168,8 +172,9 @@ MeshPoint MeshProjector::closest_near(const Vec3& p, const MeshPoint& previous) 
 
 std::vector<MeshPoint> MeshProjector::closest_all(const std::vector<Vec3>& points) const {
   for (std::size_t i = 0; i < points.size(); ++i)
-    if (!points[i].allFinite())
-      throw Error("mesh projection: point " + std::to_string(i) + " has a non-finite coordinate");
+    if (!valid_point(points[i]))
+      throw Error("mesh projection: point " + std::to_string(i) +
+                  " has a coordinate that is not finite or above 1e18 in magnitude");
   // Large batches run in Morton order of the points' positions in the mesh's box, so that
   // consecutive queries of a thread reuse the tree nodes and faces the previous one brought into
   // cache (832k faces, 32768 random points near the surface: 2.5 -> 1.65 us per point); results are

@@ -124,8 +124,18 @@ MeshReport validate_mesh(const TriangleMesh& mesh) {
     for (int v : mesh.faces[f])
       require(v >= 0 && v < nv, "face " + std::to_string(f) + " references vertex " + std::to_string(v) +
                                     " but the mesh has " + std::to_string(nv) + " vertices (index out of range)");
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    const Vec3& p = mesh.vertices[i];
+    require(p.allFinite(), "vertex " + std::to_string(i) + " has a non-finite coordinate");
+    // Beyond the limit squared distances overflow and the distance tree's float boxes become
+    // infinite (a 1e308 triangle crashed Embree's build); see kMaxCoordinate.
+    require(p.cwiseAbs().maxCoeff() <= kMaxCoordinate,
+            "vertex " + std::to_string(i) + " has a coordinate above 1e18 in magnitude, the limit for meshes; "
+            "rescale the mesh");
+  }
   MeshReport r;
   r.faces = mesh.faces.size();
+  r.triangulated_polygons = mesh.triangulated_polygons;
   std::vector<char> used(mesh.vertices.size(), 0);
   for (const auto& f : mesh.faces)
     for (int v : f) used[v] = 1;
@@ -188,6 +198,7 @@ std::string MeshReport::summary() const {
   s << ", " << components << (components == 1 ? " component" : " components");
   if (degenerate_faces > 0) s << ", " << degenerate_faces << " degenerate faces";
   if (self_intersecting_pairs > 0) s << ", " << self_intersecting_pairs << " self-intersecting face pairs";
+  if (triangulated_polygons > 0) s << ", " << triangulated_polygons << " polygons triangulated on load";
   return s.str();
 }
 

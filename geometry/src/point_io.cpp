@@ -27,7 +27,9 @@ bool parse_row(const std::string& line, Vec3& out, std::string& bad_field, int& 
     const char* first = field.data();
     if (!field.empty() && field[0] == '+') ++first;
     const auto [ptr, ec] = std::from_chars(first, field.data() + field.size(), value);
-    if (ec != std::errc() || ptr != field.data() + field.size() || !std::isfinite(value)) {
+    // Beyond kMaxCoordinate squared distances overflow (docs/mesh-projection.md, "Input limits").
+    if (ec != std::errc() || ptr != field.data() + field.size() || !std::isfinite(value) ||
+        std::abs(value) > kMaxCoordinate) {
       bad_field = field;
       return false;
     }
@@ -39,17 +41,19 @@ bool parse_row(const std::string& line, Vec3& out, std::string& bad_field, int& 
 }
 
 // A header is a first row none of whose fields is a number ("x,y,z"); a row like
-// "1,2,x" is a malformed data row, not a header.
+// "1,2,x" is a malformed data row, not a header. A field that reads as a number but is out of
+// range ("1e400", "nan", "1e300") is a number too, so that such a row is refused, not skipped.
 bool looks_like_header(const std::string& line) {
-  Vec3 ignored;
-  std::string bad;
-  int fields = 0;
   std::string rest = line;
   for (char& c : rest) if (c == ',' || c == '\t' || c == '\r') c = ' ';
   std::size_t i = 0;
   while ((i = rest.find_first_not_of(' ', i)) != std::string::npos) {
     const std::size_t j = std::min(rest.find(' ', i), rest.size());
-    if (parse_row(rest.substr(i, j - i), ignored, bad, fields)) return false;
+    const char* first = rest.data() + i;
+    if (*first == '+') ++first;
+    double value = 0;
+    const auto [ptr, ec] = std::from_chars(first, rest.data() + j, value);
+    if (ptr == rest.data() + j && ptr != first) return false;
     i = j;
   }
   return true;
@@ -76,7 +80,7 @@ std::vector<Vec3> read_triples(std::istream& in, const std::string& source) {
     }
     seen_content = true;
     const std::string where = source + ":" + std::to_string(line_no) + ": ";
-    if (!numeric) throw Error(where + "'" + bad + "' is not a finite number");
+    if (!numeric) throw Error(where + "'" + bad + "' is not a finite number of magnitude at most 1e18");
     if (fields != 3) throw Error(where + "expected 3 numbers, found " + std::to_string(fields));
     rows.push_back(row);
   }

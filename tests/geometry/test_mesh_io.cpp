@@ -124,9 +124,10 @@ TEST(MeshIo, ErrorsSayWhatIsWrong) {
 
   const std::string quads = write_file("quads.off", "OFF\n5 3 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n0.5 0.5 1\n"
                                                     "4 0 1 2 3\n3 0 1 4\n4 1 2 4 0\n");
-  const std::string q = load_error(quads);
-  EXPECT_NE(q.find("has 2 of 3 polygons that are not triangles"), std::string::npos) << q;
-  EXPECT_NE(q.find("triangulated"), std::string::npos) << q;
+  // Quads are no longer an error: they are triangulated on load (test_mesh_io_triangulate.cpp).
+  const TriangleMesh q = load_mesh(quads);
+  EXPECT_EQ(q.faces.size(), 5u);
+  EXPECT_EQ(q.triangulated_polygons, 2u);
 
   const std::string garbage = write_file("garbage.off", "OFF\n4 4 0\n0 0 zero\nhello world\n");
   EXPECT_NE(load_error(garbage).find("could not be parsed"), std::string::npos) << load_error(garbage);

@@ -2,6 +2,7 @@
 // A triangle mesh as plain data: what file readers produce, what tessellation
 // produces, what MeshObject is built from. No CGAL or Embree in this header.
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -16,6 +17,9 @@ struct TriangleMesh {
   /// Corners of one vertex may differ across a seam. Empty when the mesh has no chart.
   std::vector<std::array<Vec2, 3>> corner_uv;
   std::optional<ChartDomain> uv_domain;   ///< set together with corner_uv
+  /// How many of the file's polygons had more than three corners and were triangulated on
+  /// load (load_mesh); 0 for a mesh that was triangles already or not read from a file.
+  std::size_t triangulated_polygons = 0;
 
   bool has_uv() const { return !corner_uv.empty(); }
 };

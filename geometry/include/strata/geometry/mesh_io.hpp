@@ -9,7 +9,11 @@
 namespace strata {
 
 /// Reads OFF, OBJ (with its vt texture coordinates, if any), PLY or STL, chosen by extension.
-/// Throws strata::Error if the file is missing, unreadable, not a triangle mesh, or empty.
+/// Quads and n-gons are triangulated (CGAL's triangulate_face; texture coordinates follow their
+/// corners) and counted in TriangleMesh::triangulated_polygons. Throws strata::Error if the file
+/// is missing, unreadable, malformed, empty, declares more elements than it can hold, has a
+/// coordinate that is not finite or above kMaxCoordinate, an index out of range, or a polygon
+/// that cannot be triangulated (the message names the face).
 TriangleMesh load_mesh(const std::string& path);
 
 /// What validation found in a mesh. Counts are exact (CGAL predicates).
@@ -23,6 +27,7 @@ struct MeshReport {
   std::vector<int> self_intersecting_faces;///< the faces of those pairs, sorted, each once
   std::size_t misoriented_edges = 0;      ///< manifold edges traversed in the same direction by both faces
   std::size_t components = 0;             ///< connected components (through edges)
+  std::size_t triangulated_polygons = 0;  ///< quads and n-gons of the file split into these triangles on load
   int genus = -1;                         ///< from Euler characteristic (sum over components), -1 unless closed, manifold, oriented
   bool closed() const { return border_edges == 0; }
   bool manifold() const { return non_manifold_edges == 0 && non_manifold_vertices == 0; }
@@ -35,7 +40,8 @@ struct MeshReport {
   std::string summary() const;
 };
 
-/// Validates a mesh; throws only if it has no faces or an index is out of range.
+/// Validates a mesh; throws only if it has no faces, an index is out of range, or a vertex
+/// coordinate is not finite or above kMaxCoordinate in magnitude.
 MeshReport validate_mesh(const TriangleMesh& mesh);
 
 }  // namespace strata

@@ -9,6 +9,12 @@ using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
+/// Largest coordinate magnitude accepted in meshes and query points (docs/mesh-projection.md,
+/// "Input limits"). Squared distances and squared areas (fourth powers of lengths) must stay
+/// finite in double, and the distance tree's single-precision boxes must not overflow
+/// (float's largest value is 3.4e38); 1e18 leaves room for both.
+inline constexpr double kMaxCoordinate = 1e18;
+
 /// Fictitious fingertip coordinates (paper, section 4): (u, v) surface parameters of
 /// the orthogonal projection, z signed normal distance (positive outside).
 struct SurfaceCoords {
