@@ -37,9 +37,9 @@ Vec3 parse_vector(const std::string& text, const std::string& option) {
   try {
     rows = read_triples(in, option);
   } catch (const Error& e) {
-    throw Error(option + " expects X,Y,Z (three finite numbers), got '" + text + "'");
+    throw Error(option + " expects X,Y,Z (three finite numbers of magnitude at most 1e18), got '" + text + "'");
   }
-  if (rows.size() != 1) throw Error(option + " expects X,Y,Z (three finite numbers), got '" + text + "'");
+  if (rows.size() != 1) throw Error(option + " expects X,Y,Z (three finite numbers of magnitude at most 1e18), got '" + text + "'");
   return rows.front();
 }
 

@@ -40,10 +40,10 @@ struct ScratchDir {
   }
 };
 
-/// Runs `strata <args>` in dir (shell syntax allowed in args, e.g. "< file").
-inline RunResult run_strata(const std::string& args, const std::filesystem::path& dir) {
+/// Runs a shell command line in dir, capturing its output and exit status.
+inline RunResult run_command(const std::string& command_line, const std::filesystem::path& dir) {
   const std::string out = (dir / "stdout.txt").string(), err = (dir / "stderr.txt").string();
-  const std::string cmd = "cd '" + dir.string() + "' && '" STRATA_EXE "' " + args + " > '" + out + "' 2> '" + err + "'";
+  const std::string cmd = "cd '" + dir.string() + "' && " + command_line + " > '" + out + "' 2> '" + err + "'";
   const int raw = std::system(cmd.c_str());
   RunResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -52,6 +52,16 @@ inline RunResult run_strata(const std::string& args, const std::filesystem::path
   std::filesystem::remove(out);
   std::filesystem::remove(err);
   return r;
+}
+
+/// Runs `strata <args>` in dir (shell syntax allowed in args, e.g. "< file").
+inline RunResult run_strata(const std::string& args, const std::filesystem::path& dir) {
+  return run_command("'" STRATA_EXE "' " + args, dir);
+}
+
+/// run_strata under `timeout`: a run longer than `seconds` ends with status 124.
+inline RunResult run_strata_within(int seconds, const std::string& args, const std::filesystem::path& dir) {
+  return run_command("timeout " + std::to_string(seconds) + " '" STRATA_EXE "' " + args, dir);
 }
 
 inline int count_lines(const std::string& s) {
