@@ -3,7 +3,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 function(strata_add_test_suite folder)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "LIBS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
   if(NOT sources)
     return()
@@ -15,7 +15,10 @@ function(strata_add_test_suite folder)
     STRATA_MESH_DIR="${STRATA_MESH_DIR}"
     STRATA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     STRATA_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${folder})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 1500)  # CTest's default
+  endif()
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 120 PROPERTIES LABELS ${folder} TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
 strata_add_test_suite(geometry LIBS strata::geometry CGAL::CGAL embree TBB::tbb)
@@ -28,6 +31,15 @@ if(STRATA_BUILD_APP)
     add_dependencies(strata_cli_tests strata)
     target_compile_definitions(strata_cli_tests PRIVATE STRATA_EXE="$<TARGET_FILE:strata>")
   endif()
+  # The data-set sweeps (issue 10): every CGAL mesh through `strata project` (label sweep, one
+  # test per file, part of the normal suite) and `strata plan` (label sweep_plan, longer; select
+  # or exclude it with ctest -L / -LE sweep_plan).
+  strata_add_test_suite(sweep LIBS strata::geometry TIMEOUT 120)
+  strata_add_test_suite(sweep_plan LIBS nlohmann_json::nlohmann_json TIMEOUT 400)
+  foreach(target strata_sweep_tests strata_sweep_plan_tests)
+    add_dependencies(${target} strata)
+    target_compile_definitions(${target} PRIVATE STRATA_EXE="$<TARGET_FILE:strata>")
+  endforeach()
 endif()
 
 # The installed package works for another project: install into the build tree,
@@ -38,3 +50,4 @@ add_test(NAME consumer_find_package
     -DCONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer_find_package PROPERTIES LABELS install TIMEOUT 600)
+
