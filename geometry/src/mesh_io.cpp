@@ -145,7 +145,9 @@ TriangleMesh load_mesh(const std::string& path) {
   if (!ok)
     throw Error("mesh file '" + path + "' could not be parsed as " + ext.substr(1) + " (malformed or truncated file" +
                 (diagnostic.empty() ? std::string() : "; CGAL: " + diagnostic) + ")");
-  if (polygons.empty()) throw Error("mesh file '" + path + "' contains no faces (empty mesh)");
+  if (polygons.empty())
+    throw Error("mesh file '" + path + "' contains no faces (" + std::to_string(points.size()) +
+                " vertices): strata projects onto surfaces; a point cloud needs a surface reconstruction first");
 
   if (points.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw Error("mesh file '" + path + "' has " + std::to_string(points.size()) +
