@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "output.hpp"
 #include "strata/geometry/error.hpp"
+#include "strata/geometry/mesh_object.hpp"
 #include "strata/geometry/object.hpp"
 #include "strata/geometry/point_io.hpp"
 #include "strata/kinematics/hand.hpp"
@@ -62,6 +63,10 @@ void run_plan(const PlanOptions& o) {
 
   const Hand hand = o.hand.empty() ? default_hand() : load_hand(o.hand);
   std::unique_ptr<Object> object = make_object(o.object);
+  // The planner's own check sees the fitted wrapper only ("has no (u, v) chart"); the mesh knows
+  // why it has none and what the user can supply instead.
+  if (const auto* mesh = dynamic_cast<const MeshObject*>(object.get()); mesh && !mesh->has_chart())
+    throw Error(mesh->no_chart_reason() + " (the planner moves fingers in chart coordinates)");
   if (o.fit == "on" || (o.fit == "auto" && !is_analytic_spec(o.object))) object = fit_to_egg(std::move(object));
   else if (o.fit != "auto" && o.fit != "off") throw Error("--fit must be 'auto', 'on' or 'off'");
 

@@ -113,7 +113,12 @@ INSTANTIATE_TEST_SUITE_P(
                       BadPlanValue{"translate_1e10", "--translate 1e10,0,0", "at most 10000"},
                       BadPlanValue{"translate_norm_above_float", "--translate 1e17,1e17,1e17", "at most 10000"},
                       BadPlanValue{"angle_1e9_degrees", "--angle 1e9", "at most 10000"},
-                      BadPlanValue{"angle_nan", "--angle nan", "--angle"}),
+                      BadPlanValue{"angle_nan", "--angle nan", "--angle"},
+                      // Not a limit, but the same rule: the line says why and what to supply.
+                      BadPlanValue{"mesh_without_chart", "--object '" STRATA_MESH_DIR "/3torus.off'",
+                                   "genus 3 mesh has no (u, v) chart; supply an OBJ"},
+                      BadPlanValue{"point_cloud", "--object '" STRATA_MESH_DIR "/b9.ply'",
+                                   "a point cloud needs a surface reconstruction"}),
     [](const auto& info) { return info.param.name; });
 
 }  // namespace
