@@ -3,6 +3,7 @@
 // at least 2; a PLY element at least 1 byte per property, ASCII or binary; a binary STL
 // triangle exactly 50), so a header that promises more than the file can hold is refused
 // before anything is allocated.
+#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <cstring>
@@ -46,6 +47,37 @@ unsigned long long mul_add(unsigned long long a, unsigned long long b, unsigned 
   return a * b + c;
 }
 
+// CGAL resizes each polygon to the corner count k of its face line "k i1 ... ik" before reading
+// the indices, so a face that claims more corners than the file has bytes is refused here: the
+// lines after the header and the nv vertex lines are faces (OFF files are written a record a line).
+void check_off_corners(const std::string& path, unsigned long long nv, std::uintmax_t size) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  int header = 0;  // content lines seen of the header: keyword (optional) and counts
+  unsigned long long vertices = 0, face = 0;
+  while (std::getline(in, line)) {
+    if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
+    std::istringstream words(line);
+    std::string first;
+    if (!(words >> first)) continue;
+    if (header < 2) {  // "OFF" (possibly with the counts on its line), then the counts
+      const bool keyword = first.size() >= 3 && first.compare(first.size() - 3, 3, "OFF") == 0;
+      std::string more;
+      header = keyword && !(words >> more) ? 1 : 2;
+      continue;
+    }
+    if (vertices < nv) {
+      ++vertices;
+      continue;
+    }
+    unsigned long long k = 0;
+    if (to_count(first, k) && k > size)
+      throw Error("mesh file '" + path + "': face " + std::to_string(face) + " declares " + std::to_string(k) +
+                  " corners, more than the file's " + std::to_string(size) + " bytes (corrupt file)");
+    ++face;
+  }
+}
+
 void check_off(const std::string& path, const std::string& head, std::uintmax_t size) {
   // Tokens of the header, comments (# to end of line) removed.
   std::istringstream in(head);
@@ -69,36 +101,130 @@ void check_off(const std::string& path, const std::string& head, std::uintmax_t 
   const unsigned long long need = mul_add(nv, 6, mul_add(nf, 2, 0));
   if (need > size + 8)
     too_big(path, std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces", need, size);
+  check_off_corners(path, nv, size);
+}
+
+struct PlyProperty {
+  int size = 0;        // bytes of a scalar, or of a list's items
+  int count_size = 0;  // bytes of a list's count; 0 for a scalar
+};
+struct PlyElement {
+  std::string name;
+  unsigned long long count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+int ply_type_size(const std::string& t) {
+  if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+  if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+  if (t == "int" || t == "uint" || t == "int32" || t == "uint32" || t == "float" || t == "float32") return 4;
+  if (t == "double" || t == "float64") return 8;
+  return 0;
+}
+
+[[noreturn]] void list_too_long(const std::string& path, const PlyElement& e, unsigned long long i,
+                                unsigned long long k) {
+  throw Error("mesh file '" + path + "': '" + e.name + "' element " + std::to_string(i) + " has a list of " +
+              std::to_string(k) + " items, more than the rest of the file holds (corrupt file)");
+}
+
+// CGAL resizes each list (a face's vertex indices) to the count it reads before reading the
+// items, so a count beyond the end of the file is refused here, walking the body element by element.
+void check_ply_lists(const std::string& path, const std::vector<PlyElement>& elements, const std::string& format,
+                     std::streamoff body, std::uintmax_t size) {
+  std::ifstream in(path, std::ios::binary);
+  in.seekg(body);
+  const bool ascii = format == "ascii", big = format == "binary_big_endian";
+  for (const PlyElement& e : elements) {
+    bool lists = false;
+    for (const auto& p : e.properties) lists |= p.count_size > 0;
+    if (!lists) {  // fixed size records: skip them at once
+      if (ascii) {
+        std::string token;
+        for (unsigned long long i = 0; i < e.count * e.properties.size() && in >> token; ++i) {
+        }
+      } else {
+        unsigned long long stride = 0;
+        for (const auto& p : e.properties) stride += p.size;
+        in.seekg(static_cast<std::streamoff>(std::min<unsigned long long>(mul_add(stride, e.count, 0), size)),
+                 std::ios::cur);
+      }
+      if (!in) return;  // truncated: CGAL reports it
+      continue;
+    }
+    for (unsigned long long i = 0; i < e.count; ++i)
+      for (const auto& p : e.properties) {
+        if (ascii) {
+          std::string token;
+          if (!(in >> token)) return;
+          if (p.count_size == 0) continue;
+          unsigned long long k = 0;
+          if (!to_count(token, k)) return;
+          if (k > size) list_too_long(path, e, i, k);
+          for (unsigned long long j = 0; j < k && in >> token; ++j) {
+          }
+        } else {
+          if (p.count_size == 0) {
+            in.seekg(p.size, std::ios::cur);
+          } else {
+            unsigned char b[8] = {};
+            if (!in.read(reinterpret_cast<char*>(b), p.count_size)) return;
+            unsigned long long k = 0;
+            for (int j = 0; j < p.count_size; ++j) k |= static_cast<unsigned long long>(b[big ? p.count_size - 1 - j : j]) << (8 * j);
+            const std::streamoff at = in.tellg();
+            if (at < 0 || mul_add(k, p.size, static_cast<unsigned long long>(at)) > size) list_too_long(path, e, i, k);
+            in.seekg(static_cast<std::streamoff>(k * p.size), std::ios::cur);
+          }
+          if (!in) return;
+        }
+      }
+  }
 }
 
 void check_ply(const std::string& path, const std::string& head, std::uintmax_t size) {
   std::istringstream in(head);
-  std::string line;
-  unsigned long long need = 0, count = 0;
-  std::string name, declared;
-  auto close_element = [&](unsigned long long properties) { need = mul_add(count, properties, need); };
-  unsigned long long properties = 0;
-  bool in_element = false;
+  std::string line, format, declared;
+  std::vector<PlyElement> elements;
+  unsigned long long need = 0;
+  bool ended = false;
   while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream words(line);
     std::string key;
     words >> key;
-    if (key == "element") {
-      if (in_element) close_element(properties);
+    if (key == "format") {
+      words >> format;
+    } else if (key == "element") {
       std::string n;
-      words >> name >> n;
-      if (!to_count(n, count)) return;  // CGAL reports it
-      declared += (declared.empty() ? "" : ", ") + n + " '" + name + "' elements";
-      properties = 0;
-      in_element = true;
-    } else if (key == "property" && in_element) {
-      ++properties;
-    } else if (key == "end_header" || key == "end_header\r") {
+      PlyElement e;
+      words >> e.name >> n;
+      if (!to_count(n, e.count)) return;  // CGAL reports it
+      declared += (declared.empty() ? "" : ", ") + n + " '" + e.name + "' elements";
+      elements.push_back(e);
+    } else if (key == "property" && !elements.empty()) {
+      std::string type;
+      words >> type;
+      PlyProperty p;
+      if (type == "list") {
+        std::string count_type, item_type;
+        words >> count_type >> item_type;
+        p.count_size = ply_type_size(count_type);
+        p.size = ply_type_size(item_type);
+      } else {
+        p.size = ply_type_size(type);
+      }
+      if (p.size == 0 || (type == "list" && p.count_size == 0)) return;  // unknown type: CGAL reports it
+      elements.back().properties.push_back(p);
+    } else if (key == "end_header") {
+      ended = true;
       break;
     }
   }
-  if (in_element) close_element(properties);
+  for (const auto& e : elements) need = mul_add(e.count, e.properties.size(), need);  // >= 1 byte a property
   if (need > size) too_big(path, declared, need, size);
+  if (!ended) return;
+  const std::streamoff body = static_cast<std::streamoff>(in.tellg() < 0 ? head.size() : std::size_t(in.tellg()));
+  check_ply_lists(path, elements, format, body, size);
 }
 
 void check_stl(const std::string& path, const std::string& head, std::uintmax_t size) {

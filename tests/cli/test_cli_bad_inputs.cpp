@@ -73,6 +73,8 @@ INSTANTIATE_TEST_SUITE_P(
                 kProject + "m.ply", "declares"},
         BadFile{"mesh_stl_billion_triangles", "m.stl", binary_stl_claiming(1000000000u), kProject + "m.stl",
                 "binary STL"},
+        BadFile{"mesh_face_billion_corners", "m.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n",
+                kProject + "m.off", "declares 1000000000 corners"},
         BadFile{"mesh_empty_off", "m.off", "", kProject + "m.off", "is empty"},
         BadFile{"mesh_empty_stl", "m.stl", "", kProject + "m.stl", "is empty"},
         BadFile{"mesh_garbage_off", "m.off", garbage(1, 4096), kProject + "m.off", "m.off"},

@@ -80,6 +80,25 @@ TEST(MeshLimits, HeaderThatPromisesMoreThanTheFileHoldsIsRefusedBeforeAllocating
   expect_refused("billion.stl", stl, "1000000000 triangles (binary STL)");
 }
 
+TEST(MeshLimits, FaceThatClaimsMoreCornersThanTheFileHoldsIsRefusedBeforeAllocating) {
+  // CGAL resizes a polygon to its declared corner count first: 10^9 corners would be 8 GB.
+  expect_refused("corners.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1000000000 0 1 2\n",
+                 "face 0 declares 1000000000 corners");
+  const std::string header =
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement face 1\n"
+      "property list uint int vertex_indices\nend_header\n";
+  expect_refused("corners.ply", "ply\nformat ascii 1.0\n" + header + "0 0 0\n1 0 0\n0 1 0\n4000000000 0 1 2\n",
+                 "list of 4000000000 items");
+  std::string binary = "ply\nformat binary_little_endian 1.0\n" + header;
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  const std::uint32_t face[4] = {4000000000u, 0, 1, 2};
+  binary.append(reinterpret_cast<const char*>(xyz), sizeof xyz).append(reinterpret_cast<const char*>(face), sizeof face);
+  expect_refused("corners-binary.ply", binary, "list of 4000000000 items");
+  binary.replace(binary.size() - 16, 4, "\x03\0\0\0", 4);  // the same file with a count of 3 loads
+  const TempFile ok("corners-ok.ply", binary);
+  EXPECT_EQ(load_mesh(ok.path).faces.size(), 1u);
+}
+
 TEST(MeshLimits, EmptyFilesAreRefused) {
   for (const char* name : {"empty.off", "empty.obj", "empty.ply", "empty.stl"}) expect_refused(name, "", "is empty");
   expect_refused("blank.obj", "\n\n# nothing\n", "blank.obj");
