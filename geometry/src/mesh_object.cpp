@@ -124,8 +124,10 @@ MeshObject::~MeshObject() = default;
 
 std::string MeshObject::name() const {
   std::ostringstream s;
-  s << "mesh " << impl_->label << " (" << impl_->projector.mesh().faces.size() << " triangles, "
-    << (impl_->choice.chart ? std::string("chart ") + chart_source_name(impl_->choice.source) : "no chart") << ")";
+  s << "mesh " << impl_->label << " (" << impl_->projector.mesh().faces.size() << " triangles, ";
+  if (const std::size_t n = impl_->projector.report().triangulated_polygons; n > 0)
+    s << n << " polygons triangulated on load, ";
+  s << (impl_->choice.chart ? std::string("chart ") + chart_source_name(impl_->choice.source) : "no chart") << ")";
   return s.str();
 }
 

@@ -13,6 +13,7 @@
 
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/mesh_io.hpp"
+#include "strata/geometry/mesh_object.hpp"
 #include "strata/geometry/mesh_projector.hpp"
 #include "test_random.hpp"
 
@@ -154,6 +155,12 @@ TEST(MeshTriangulate, CubeQuadAnswersLikeBruteForce) {
     ASSERT_NEAR(std::abs(r.signed_distance), best, 1e-12 * diag) << "point " << i;
     ASSERT_NEAR((r.point - p).norm(), best, 1e-12 * diag) << "point " << i;
   }
+}
+
+// The object's name (printed by strata plan, part of its messages) says the file was triangulated.
+TEST(MeshTriangulate, ObjectNameSaysSo) {
+  const MeshObject cube(std::string(STRATA_MESH_DIR) + "/cube_quad.off");
+  EXPECT_NE(cube.name().find("12 triangles, 6 polygons triangulated on load"), std::string::npos) << cube.name();
 }
 
 }  // namespace
