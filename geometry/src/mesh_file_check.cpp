@@ -201,7 +201,10 @@ void check_ply(const std::string& path, const std::string& head, std::uintmax_t 
       if (!to_count(n, e.count)) return;  // CGAL reports it
       declared += (declared.empty() ? "" : ", ") + n + " '" + e.name + "' elements";
       elements.push_back(e);
-    } else if (key == "property" && !elements.empty()) {
+    } else if (key == "property" && elements.empty()) {
+      // CGAL 5.5's PLY reader attaches it to elements.back() of an empty vector (found by fuzzing).
+      throw Error("mesh file '" + path + "': PLY header has a 'property' line before any 'element' line");
+    } else if (key == "property") {
       std::string type;
       words >> type;
       PlyProperty p;

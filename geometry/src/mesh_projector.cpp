@@ -120,6 +120,8 @@ MeshPoint MeshProjector::Impl::choose(const Vec3& p, const std::vector<detail::C
   const detail::Candidate* chosen = nullptr;
   for (const auto& c : near)
     if (std::sqrt(c.d2) <= limit && (!chosen || orig_of[c.face] < orig_of[chosen->face])) chosen = &c;
+  // Every candidate's distance is finite (closest_point_triangle.hpp); a NaN would leave none chosen.
+  if (!chosen) throw Error("mesh projection: no face gave a finite distance (internal error; please report the mesh)");
   // Ties: distinct foot points at the minimal distance (faces sharing the chosen point do not count).
   int ties = 1;
   thread_local std::vector<Vec3> points;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -97,6 +98,25 @@ TEST(MeshLimits, FaceThatClaimsMoreCornersThanTheFileHoldsIsRefusedBeforeAllocat
   binary.replace(binary.size() - 16, 4, "\x03\0\0\0", 4);  // the same file with a count of 3 loads
   const TempFile ok("corners-ok.ply", binary);
   EXPECT_EQ(load_mesh(ok.path).faces.size(), 1u);
+}
+
+// Found by fuzzing (tests/fuzz/regressions): a face with a repeated vertex made the closest point
+// 0 / 0 = NaN on its zero-length edge, no candidate was chosen, and strata project crashed.
+TEST(MeshLimits, FaceWithARepeatedVertexProjectsOntoItsSegment) {
+  TriangleMesh m;
+  m.vertices = {Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0)};
+  for (const std::array<int, 3> f : {std::array<int, 3>{1, 1, 2}, {1, 2, 2}, {2, 1, 1}, {1, 2, 1}}) {
+    m.faces = {f};
+    const MeshProjector proj(m);
+    const MeshPoint r = proj.closest(Vec3(0.1, 0.2, 0.3));
+    EXPECT_NEAR((r.point - Vec3(0.45, 0.55, 0)).norm(), 0, 1e-15) << f[0] << f[1] << f[2];  // on segment 1-2
+    EXPECT_NEAR(std::abs(r.signed_distance), std::sqrt(0.335), 1e-15);
+  }
+}
+
+TEST(MeshLimits, PlyPropertyBeforeAnyElementIsRefused) {
+  // CGAL 5.5's PLY reader calls back() on its empty element list for this header (found by fuzzing).
+  expect_refused("property-first.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n", "before any 'element'");
 }
 
 TEST(MeshLimits, EmptyFilesAreRefused) {

@@ -46,7 +46,10 @@ inline TrianglePoint closest_point_on_triangle(const Vec3& p, const Vec3& a, con
   const double d3 = ab.dot(bp), d4 = ac.dot(bp);
   if (d3 >= 0 && d4 <= d3) return {b, Vec3(0, 1, 0), Feature::vertex_b};
   const double vc = d1 * d4 - d3 * d2;
+  // The edge branches divide by an edge's squared length (d1 - d3 = |ab|^2, ...): zero on a
+  // triangle with a repeated vertex, where 0 / 0 gave a NaN point (found by fuzzing).
   if (vc <= 0 && d1 >= 0 && d3 <= 0) {
+    if (!(d1 - d3 > 0)) return closest_on_degenerate(p, a, b, c);
     const double v = d1 / (d1 - d3);
     return {a + v * ab, Vec3(1 - v, v, 0), Feature::edge_ab};
   }
@@ -55,11 +58,13 @@ inline TrianglePoint closest_point_on_triangle(const Vec3& p, const Vec3& a, con
   if (d6 >= 0 && d5 <= d6) return {c, Vec3(0, 0, 1), Feature::vertex_c};
   const double vb = d5 * d2 - d1 * d6;
   if (vb <= 0 && d2 >= 0 && d6 <= 0) {
+    if (!(d2 - d6 > 0)) return closest_on_degenerate(p, a, b, c);
     const double w = d2 / (d2 - d6);
     return {a + w * ac, Vec3(1 - w, 0, w), Feature::edge_ca};
   }
   const double va = d3 * d6 - d5 * d4;
   if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    if (!((d4 - d3) + (d5 - d6) > 0)) return closest_on_degenerate(p, a, b, c);
     const double w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
     return {b + w * (c - b), Vec3(0, 1 - w, w), Feature::edge_bc};
   }
