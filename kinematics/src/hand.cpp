@@ -162,7 +162,9 @@ Hand parse_hand(const std::string& text, const std::string& source) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and also out_of_range for a number too large for a double ("2E777..."),
+    // which escaped as an unknown exception (found by fuzzing).
     throw Error("hand file " + source + ": not valid JSON (" + e.what() + ")");
   }
   object_at(c, j, "(top level)");

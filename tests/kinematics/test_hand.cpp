@@ -246,6 +246,8 @@ TEST(HandJson, LimitsHomeAndUnknownKeys) {
 TEST(HandJson, TooFewFingersBadJsonAndMissingFile) {
   expect_error(std::string(R"({"fingers": [)") + kGoodFinger + "]}", {"at least 3 fingers", "got 1"});
   expect_error("{\"fingers\": [", {"not valid JSON"});
+  // A number beyond double's range: nlohmann throws out_of_range, not parse_error (found by fuzzing).
+  expect_error("{\"fingers\": [2E7777777777777777888]}", {"not valid JSON", "number overflow"});
   try {
     load_hand("/nonexistent/hand.json");
     FAIL();
