@@ -51,3 +51,19 @@ add_test(NAME consumer_find_package
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(consumer_find_package PROPERTIES LABELS install TIMEOUT 600)
 
+# Fuzzing (scripts/fuzz.sh): the seed corpus and the inputs fuzzers found problems with are
+# replayed by strata_fuzz_tests in every build; the libFuzzer targets themselves need clang
+# (-fsanitize=fuzzer) and are built only with STRATA_BUILD_FUZZERS=ON.
+strata_add_test_suite(fuzz LIBS strata::planner)
+option(STRATA_BUILD_FUZZERS "Build the libFuzzer targets (clang; see scripts/fuzz.sh)" OFF)
+if(STRATA_BUILD_FUZZERS)
+  file(GLOB fuzz_sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/fuzz/targets/fuzz_*.cpp")
+  add_custom_target(strata_fuzzers)
+  foreach(src ${fuzz_sources})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE strata::planner)
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(strata_fuzzers ${name})
+  endforeach()
+endif()

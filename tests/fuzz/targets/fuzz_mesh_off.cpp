@@ -1,0 +1,7 @@
+// libFuzzer target: load_mesh on a off file (scripts/fuzz.sh).
+#include "../fuzz_targets.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  strata::fuzz::mesh_file(data, size, ".off");
+  return 0;
+}
