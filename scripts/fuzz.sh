@@ -28,6 +28,7 @@ if [ ${#need[@]} -gt 0 ]; then
 fi
 
 flags="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g"
+flags+=" -fsanitize-ignorelist=$root/tests/fuzz/ubsan_ignorelist.txt"  # UB inside CGAL's headers, see the file
 nice -n 10 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release \
   -DCMAKE_CXX_COMPILER=clang++-14 "-DCMAKE_CXX_FLAGS=$flags" \
   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" -DSTRATA_BUILD_FUZZERS=ON \

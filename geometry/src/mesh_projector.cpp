@@ -59,6 +59,9 @@ MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()
   for (const auto& f : m.mesh.faces)
     for (int v : f) m.box.lo = m.box.lo.cwiseMin(m.mesh.vertices[v]), m.box.hi = m.box.hi.cwiseMax(m.mesh.vertices[v]);
   m.diag = m.box.diagonal();
+  // Tolerances, the grid's cells and the tree's frames are fractions of the diagonal: a mesh whose
+  // faces all collapse to one point has none (found by fuzzing: 0 / 0 cell counts in build_grid).
+  require(m.diag > 0, "mesh has zero extent: every vertex its faces use is the same point; nothing to project onto");
   m.tie_tol = 1e-13 * m.diag;
   const std::size_t nf = m.mesh.faces.size();
   {

@@ -114,6 +114,19 @@ TEST(MeshLimits, FaceWithARepeatedVertexProjectsOntoItsSegment) {
   }
 }
 
+TEST(MeshLimits, MeshOfOnePointIsRefused) {
+  // Found by fuzzing: every face collapsed to one vertex gave 0 / 0 grid cells (UB, then a hang risk).
+  TriangleMesh m;
+  m.vertices = {Vec3(1, 2, 3), Vec3(5, 5, 5)};
+  m.faces = {{0, 0, 0}};
+  try {
+    MeshProjector{m};
+    ADD_FAILURE() << "a one-point mesh was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("zero extent"), std::string::npos) << e.what();
+  }
+}
+
 TEST(MeshLimits, PlyPropertyBeforeAnyElementIsRefused) {
   // CGAL 5.5's PLY reader calls back() on its empty element list for this header (found by fuzzing).
   expect_refused("property-first.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n", "before any 'element'");
