@@ -50,10 +50,28 @@ unsigned long long mul_add(unsigned long long a, unsigned long long b, unsigned 
 // CGAL resizes each polygon to the corner count k of its face line "k i1 ... ik" before reading
 // the indices, so a face that claims more corners than the file has bytes is refused here: the
 // lines after the header and the nv vertex lines are faces (OFF files are written a record a line).
+// CGAL 5.5's File_scanner_OFF takes the numbers after a COFF vertex's coordinates as its colour
+// and reads three of them when there are 2 or fewer than none (a heap overflow found by fuzzing): a colour must have
+// 0, 1, 3 or 4 values. `base` is the count of non-colour numbers of a vertex line.
+void check_off_colour(const std::string& path, const std::string& line, int base, unsigned long long vertex) {
+  std::istringstream words(line);
+  int n = 0;
+  double x;
+  while (words >> x) ++n;
+  const int colour = n - base;
+  if (colour < 0)  // CGAL computes the colour count unsigned and reads far past the line's numbers
+    throw Error("mesh file '" + path + "': vertex " + std::to_string(vertex) + " has " + std::to_string(n) +
+                " numbers, fewer than the " + std::to_string(base) + " its coordinates need");
+  if (colour == 2 || colour > 4)
+    throw Error("mesh file '" + path + "': vertex " + std::to_string(vertex) + " has " + std::to_string(colour) +
+                " colour values (COFF expects 0, 1, 3 or 4)");
+}
+
 void check_off_corners(const std::string& path, unsigned long long nv, std::uintmax_t size) {
   std::ifstream in(path, std::ios::binary);
   std::string line;
   int header = 0;  // content lines seen of the header: keyword (optional) and counts
+  int colour_base = -1;  // numbers before a vertex's colour, -1 unless the keyword has C
   unsigned long long vertices = 0, face = 0;
   while (std::getline(in, line)) {
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
@@ -62,11 +80,16 @@ void check_off_corners(const std::string& path, unsigned long long nv, std::uint
     if (!(words >> first)) continue;
     if (header < 2) {  // "OFF" (possibly with the counts on its line), then the counts
       const bool keyword = first.size() >= 3 && first.compare(first.size() - 3, 3, "OFF") == 0;
+      const std::string prefix = keyword ? first.substr(0, first.size() - 3) : std::string();
+      if (prefix.find('C') != std::string::npos && prefix.find('n') == std::string::npos)
+        colour_base = 3 + (prefix.find('4') != std::string::npos) + 3 * (prefix.find('N') != std::string::npos) +
+                      2 * (prefix.find("ST") != std::string::npos);
       std::string more;
       header = keyword && !(words >> more) ? 1 : 2;
       continue;
     }
     if (vertices < nv) {
+      if (colour_base >= 0) check_off_colour(path, line, colour_base, vertices);
       ++vertices;
       continue;
     }

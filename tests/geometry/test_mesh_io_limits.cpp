@@ -127,6 +127,14 @@ TEST(MeshLimits, MeshOfOnePointIsRefused) {
   }
 }
 
+TEST(MeshLimits, CoffVertexWithTwoOrMissingColourValuesIsRefused) {
+  // CGAL 5.5 reads three colour values past the end of such a line (heap overflow, found by fuzzing).
+  expect_refused("colour2.off", "COFF\n3 1 0\n0 0 0 255 0\n1 0 0\n0 1 0\n3 0 1 2\n", "vertex 0 has 2 colour values");
+  expect_refused("colour-short.off", "COFF\n3 1 0\n0 0 0\n1 0\n0 1 0\n3 0 1 2\n", "vertex 1 has 2 numbers");
+  const TempFile ok("colours.off", "COFF\n3 1 0\n0 0 0 255 0 0\n1 0 0 0.5 0.5 0.5 1\n0 1 0 7\n3 0 1 2\n");
+  EXPECT_EQ(load_mesh(ok.path).faces.size(), 1u);
+}
+
 TEST(MeshLimits, PlyPropertyBeforeAnyElementIsRefused) {
   // CGAL 5.5's PLY reader calls back() on its empty element list for this header (found by fuzzing).
   expect_refused("property-first.ply", "ply\nformat ascii 1.0\nproperty float x\nend_header\n", "before any 'element'");
