@@ -56,8 +56,8 @@ TEST(SurfaceBasics, DerivativesMatchFiniteDifferences) {
       const double u = U(rng), v = V(rng);
       const SurfaceDerivatives d = s->derivatives(u, v);
       EXPECT_LE((d.c - s->evaluate(u, v)).norm(), 1e-15);
-      auto cu = [&](double a, double b) { return (s->evaluate(a + h, b) - s->evaluate(a - h, b)) / (2 * h); };
-      auto cv = [&](double a, double b) { return (s->evaluate(a, b + h) - s->evaluate(a, b - h)) / (2 * h); };
+      auto cu = [&](double a, double b) -> Vec3 { return (s->evaluate(a + h, b) - s->evaluate(a - h, b)) / (2 * h); };
+      auto cv = [&](double a, double b) -> Vec3 { return (s->evaluate(a, b + h) - s->evaluate(a, b - h)) / (2 * h); };
       EXPECT_LE((d.c_u - cu(u, v)).norm(), 1e-9) << s->name();
       EXPECT_LE((d.c_v - cv(u, v)).norm(), 1e-9) << s->name();
       EXPECT_LE((d.c_uu - (cu(u + h, v) - cu(u - h, v)) / (2 * h)).norm(), 1e-5) << s->name();
