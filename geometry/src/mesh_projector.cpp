@@ -39,8 +39,12 @@ std::uint64_t morton_key(const Vec3& p, const Box3& box) {
   return key;
 }
 
+// Beyond kMaxCoordinate squared distances overflow to infinity and every face ties.
+bool valid_point(const Vec3& p) { return p.allFinite() && p.cwiseAbs().maxCoeff() <= kMaxCoordinate; }
+
 void check_point(const Vec3& p) {
-  if (!p.allFinite()) throw Error("mesh projection: the query point has a non-finite coordinate");
+  if (!valid_point(p))
+    throw Error("mesh projection: the query point has a coordinate that is not finite or above 1e18 in magnitude");
 }
 
 }  // namespace
@@ -55,6 +59,9 @@ MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()
   for (const auto& f : m.mesh.faces)
     for (int v : f) m.box.lo = m.box.lo.cwiseMin(m.mesh.vertices[v]), m.box.hi = m.box.hi.cwiseMax(m.mesh.vertices[v]);
   m.diag = m.box.diagonal();
+  // Tolerances, the grid's cells and the tree's frames are fractions of the diagonal: a mesh whose
+  // faces all collapse to one point has none (found by fuzzing: 0 / 0 cell counts in build_grid).
+  require(m.diag > 0, "mesh has zero extent: every vertex its faces use is the same point; nothing to project onto");
   m.tie_tol = 1e-13 * m.diag;
   const std::size_t nf = m.mesh.faces.size();
   {
@@ -116,6 +123,8 @@ MeshPoint MeshProjector::Impl::choose(const Vec3& p, const std::vector<detail::C
   const detail::Candidate* chosen = nullptr;
   for (const auto& c : near)
     if (std::sqrt(c.d2) <= limit && (!chosen || orig_of[c.face] < orig_of[chosen->face])) chosen = &c;
+  // Every candidate's distance is finite (closest_point_triangle.hpp); a NaN would leave none chosen.
+  if (!chosen) throw Error("mesh projection: no face gave a finite distance (internal error; please report the mesh)");
   // Ties: distinct foot points at the minimal distance (faces sharing the chosen point do not count).
   int ties = 1;
   thread_local std::vector<Vec3> points;
@@ -168,8 +177,9 @@ MeshPoint MeshProjector::closest_near(const Vec3& p, const MeshPoint& previous) 
 
 std::vector<MeshPoint> MeshProjector::closest_all(const std::vector<Vec3>& points) const {
   for (std::size_t i = 0; i < points.size(); ++i)
-    if (!points[i].allFinite())
-      throw Error("mesh projection: point " + std::to_string(i) + " has a non-finite coordinate");
+    if (!valid_point(points[i]))
+      throw Error("mesh projection: point " + std::to_string(i) +
+                  " has a coordinate that is not finite or above 1e18 in magnitude");
   // Large batches run in Morton order of the points' positions in the mesh's box, so that
   // consecutive queries of a thread reuse the tree nodes and faces the previous one brought into
   // cache (832k faces, 32768 random points near the surface: 2.5 -> 1.65 us per point); results are
