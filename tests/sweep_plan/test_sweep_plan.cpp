@@ -31,7 +31,7 @@ TEST_P(SweepPlan, PlansOrRefusesInOneLine) {
   const int limit = env_int("STRATA_SWEEP_PLAN_TIMEOUT", 180);
   ScratchDir dir;
   const auto t0 = std::chrono::steady_clock::now();
-  const RunResult r = run_strata_within(limit, "plan --object '" + path + "' --angle 90 --dt 0.01 --out run", dir.path);
+  const RunResult r = run_strata_within(limit, "plan --object '" + path + "' --angle 90 --dt 0.01 --no-pictures --out run", dir.path);
   const double seconds = seconds_since(t0);
   ASSERT_NE(r.status, 124) << file << ": took more than " << limit << " s";
   if (r.status != 0) {
