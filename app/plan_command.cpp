@@ -29,7 +29,7 @@ namespace {
 struct PlanOptions {
   std::string object = "egg", hand, axis = "1,1,1", translate = "0,0,0", out = "strata-run", fit = "auto";
   double angle_deg = 360, height = 0, friction = PlanRequest{}.friction,
-         dt = PlanRequest{}.dt;
+         dt = PlanRequest{}.dt, time_limit = PlanRequest{}.time_limit;
   std::string cubic_or_quintic = "quintic";
   bool height_given = false;
   bool no_pictures = false;
@@ -61,6 +61,7 @@ void run_plan(const PlanOptions& o) {
   request.translation = parse_vector(o.translate, "--translate");
   request.friction = o.friction;
   request.dt = o.dt;
+  request.time_limit = o.time_limit;
   if (o.cubic_or_quintic == "cubic") request.time_scaling = TimeScaling::cubic;
   else if (o.cubic_or_quintic != "quintic") throw Error("--timing must be 'quintic' or 'cubic'");
   validate_request(request);
@@ -135,6 +136,7 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--timing", o->cubic_or_quintic, "time scaling of every flow: quintic | cubic")->capture_default_str();
   cmd->add_option("--fit", o->fit, "scale the object to the hand: auto (meshes only) | on | off")->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
+  cmd->add_option("--time-limit", o->time_limit, "seconds the planner may search before it gives up")->capture_default_str();
   cmd->add_flag("--no-pictures", o->no_pictures, "skip viewer.html, snapshots/ and fig3.png (no browser needed)");
   CLI::Option* height = cmd->get_option("--height");
   cmd->callback([o, height] {

@@ -36,6 +36,7 @@ void validate_request(const PlanRequest& r) {
   require(r.translation.allFinite(), "translation must have finite components");
   positive(r.lift_height, "lift height h", "fingertips lift to z = h while relocating");
   positive(r.max_distance_queries, "max distance queries", "the planner's search budget");
+  positive(r.time_limit, "time limit", "seconds the planner may search");
   positive(r.friction, "friction coefficient mu", "Coulomb friction of the fingertips");
   require(r.cone_edges >= 3 && r.cone_edges <= 64, "friction cone edges must be between 3 and 64");
   require(std::isfinite(r.joint_margin) && r.joint_margin >= 0, "joint margin must be a finite number >= 0 (radians)");

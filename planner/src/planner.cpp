@@ -145,6 +145,7 @@ std::string stuck_message(const PlannerContext& ctx, const PlanBuilder& b, const
 // Collision-check work over all attempts of one plan_manipulation call.
 struct CheckWork {
   long checks = 0, queries = 0;
+  std::chrono::steady_clock::time_point deadline;  // PlanRequest::time_limit after the start
 };
 
 Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& request, detail::CandidateSource source,
@@ -159,6 +160,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
       work.queries += ctx.distance_queries.load();
     }
   } count{ctx, work};
+  ctx.deadline = work.deadline;
   ctx.keep_relocatable = keep_relocatable;
   const int n = ctx.fingers;
   const PlanRequest& r = request;
@@ -262,6 +264,8 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
   // stuck (the relocations chose contacts that left too few fingers removable) again with
   // contacts that keep every one-finger-away grasp force closure whenever a candidate allows it.
   CheckWork work;
+  work.deadline = clock_start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                    std::chrono::duration<double>(request.time_limit));
   auto plan_from = [&](detail::CandidateSource source) {
     try {
       return plan_with(object, hand, request, source, false, work);

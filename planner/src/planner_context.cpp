@@ -175,6 +175,9 @@ FreeBall contact_ball(const Object& object, const Vec3& point) {
 
 bool PlannerContext::clears_object(int finger, const Pose& pose, const JointVec& q, const ClearanceRule& rule,
                                    const FreeBall& ball) const {
+  if (std::chrono::steady_clock::now() > deadline)
+    throw Error("planning stopped: the time limit of " + std::to_string(request.time_limit) +
+                " s was reached before the goal (PlanRequest::time_limit, strata plan --time-limit)");
   const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
   const FingerClearance c = finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), rule, clearance_tolerance, ball);
   collision_checks.fetch_add(1, std::memory_order_relaxed);

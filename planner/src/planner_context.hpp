@@ -2,6 +2,7 @@
 // Internal to the planner: the object/hand/request bundle every planning stage uses,
 // poses along flows, and IK tracking along a sequence of fingertip targets.
 #include <atomic>
+#include <chrono>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -131,6 +132,9 @@ class PlannerContext {
                    double budget, const FreeBall& ball = {}) const;
   /// Work of the collision checks so far (PlanSummary::collision_checks, distance_queries).
   mutable std::atomic<long> collision_checks{0}, distance_queries{0};
+  /// When the planner gives up (PlanRequest::time_limit from the start of plan_manipulation);
+  /// checked with every collision check.
+  std::chrono::steady_clock::time_point deadline = std::chrono::steady_clock::time_point::max();
   /// True if finger i at q_i and finger j at q_j keep finger_gap + motion apart (palm frame).
   bool clears_finger(int i, const JointVec& q_i, int j, const JointVec& q_j, double motion) const;
 

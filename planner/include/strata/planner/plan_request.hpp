@@ -40,6 +40,9 @@ struct PlanRequest {
   // have used this many object distance queries, over all its attempts. Deterministic, unlike a
   // time limit; the default task uses ~2.2 M, a stuck mesh plan would otherwise search for minutes.
   double max_distance_queries = 2e7;
+  /// A safety net in wall-clock seconds: distance queries cost ~1 us on a clean mesh but far more
+  /// where the sign needs winding numbers, so the budget above does not bound the time alone.
+  double time_limit = 120;
 };
 
 /// Checks the parts of a request that do not depend on the object or the hand (finite
