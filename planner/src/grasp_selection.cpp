@@ -246,12 +246,14 @@ double lift_to_height(const PlannerContext& ctx, int finger, const Vec2& from) {
 }
 
 RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
-                                     const Vec2& from, const Vec2& to_in, const std::vector<JointVec>* others) {
+                                     const SurfaceSample& from_sample, const SurfaceSample& to_sample,
+                                     const std::vector<JointVec>* others) {
+  const Vec2 from = from_sample.uv, to_in = to_sample.uv;
   const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(finger)];
   // A free finger carries no load: its path only needs half the margin (but stays inside the limits).
   const double margin = 0.5 * ctx.request.joint_margin;
   const double h = lift_to_height(ctx, finger, from);
-  const FreeBall from_ball = ctx.surface(from).ball, to_ball = ctx.surface(to_in).ball;
+  const FreeBall &from_ball = from_sample.ball, &to_ball = to_sample.ball;
   // On the legs a fingertip sample covers the way from the previous one, which must then be
   // shorter than the tip's clearance h/2 (ClearanceRule::tip_shift).
   const double max_gap = std::min(kMaxTipGap, 0.5 * ctx.request.lift_height);
@@ -660,7 +662,7 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
           screen = ctx.epsilon(rest, help_edges) >= ctx.request.min_epsilon;
         }
         if (screen) {
-          paths[c] = check_relocation_path(ctx, finger, pose, q_now, contacts[fi].uv, cand.uv, &q);
+          paths[c] = check_relocation_path(ctx, finger, pose, q_now, contacts[fi], cand, &q);
           path_ok[c] = paths[c].ok ? 1 : 0;
         }
       }

@@ -44,8 +44,11 @@ struct RelocationPath {
 /// Checks the relocation of finger from `from` to `to` at pose (object still), starting at q_start.
 /// With `others` (every finger's joints, the object still), the path also keeps clear of the
 /// other fingers (PlannerContext::clears_finger).
+/// The contacts' tangent balls (SurfaceSample::ball) certify the links near them on the lift
+/// and the descent.
 RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
-                                     const Vec2& from, const Vec2& to, const std::vector<JointVec>* others = nullptr);
+                                     const SurfaceSample& from, const SurfaceSample& to,
+                                     const std::vector<JointVec>* others = nullptr);
 
 /// Step 1: initial contacts and joints. poses[0] is the initial pose, then the first motion.
 /// Explicit contacts that are unusable throw strata::Error; a search that finds no grasp whose
