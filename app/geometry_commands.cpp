@@ -24,11 +24,13 @@ ProjectionMode parse_mode(const std::string& mode) {
   throw Error("--mode must be 'closest' or 'smooth', not '" + mode + "'");
 }
 
-std::vector<Vec3> read_input(const std::string& path) {
-  if (path == "-") return read_triples(std::cin, "<stdin>");
+// Reads the table at `path` ("-": standard input) with read_triples or read_coords.
+template <typename Reader>
+auto read_input(const std::string& path, Reader read) {
+  if (path == "-") return read(std::cin, "<stdin>");
   std::ifstream in(path);
   if (!in) throw Error("cannot open " + path + ": " + std::strerror(errno));
-  return read_triples(in, path);
+  return read(in, path);
 }
 
 void add_common(CLI::App& cmd, GeometryOptions& o, const char* input_flag, const char* input_help) {
@@ -50,7 +52,7 @@ void add_project_command(CLI::App& app) {
   add_common(*cmd, *o, "--points", "points file (x y z per line), - for standard input");
   cmd->callback([o] {
     const ProjectionMode mode = parse_mode(o->mode);
-    const std::vector<Vec3> points = read_input(o->input);  // all input is checked before any work
+    const std::vector<Vec3> points = read_input(o->input, read_triples);  // all input is checked before any work
     const std::unique_ptr<Object> object = make_object(o->object, o->chart);
     const std::vector<Projection> rows = object->project_all(points, mode);
     write_atomically(o->out, [&](std::ostream& out) { write_projection_csv(out, rows); });
@@ -60,16 +62,16 @@ void add_project_command(CLI::App& app) {
 void add_lift_command(CLI::App& app) {
   auto o = std::make_shared<GeometryOptions>();
   CLI::App* cmd = app.add_subcommand("lift", "lift (u, v, z) coordinates to points above the surface");
-  add_common(*cmd, *o, "--coords", "coordinates file (u v z per line), - for standard input");
+  add_common(*cmd, *o, "--coords", "coordinates file (u v z [chart] per line, chart default 0), - for standard input");
   cmd->callback([o] {
     const ProjectionMode mode = parse_mode(o->mode);
-    const std::vector<Vec3> coords = read_input(o->input);
+    const std::vector<SurfaceCoords> coords = read_input(o->input, read_coords);
     const std::unique_ptr<Object> object = make_object(o->object, o->chart);
     std::vector<Lifted> rows;
     rows.reserve(coords.size());
     for (std::size_t i = 0; i < coords.size(); ++i) {
       try {
-        rows.push_back(object->lift({coords[i].x(), coords[i].y(), coords[i].z()}, mode));
+        rows.push_back(object->lift(coords[i], mode));
       } catch (const Error& e) {
         throw Error(o->input + ": row " + std::to_string(i + 1) + ": " + e.what());
       }

@@ -185,6 +185,7 @@ std::vector<Projection> MeshObject::project_all(const std::vector<Vec3>& points,
 
 Lifted MeshObject::lift(const SurfaceCoords& coords, ProjectionMode mode) const {
   const MeshChart& chart = impl_->chart_or_throw();
+  check_chart_id(*this, coords.chart);
   const SurfaceCoords c = normalize_coords(chart.domain(), coords);
   const ChartLocation loc = chart.locate(c.u, c.v);
   if (mode == ProjectionMode::smooth) return smooth_shell().lift(loc.face, loc.barycentric, c.z);

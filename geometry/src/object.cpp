@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <sstream>
+#include <string>
 
 #include "strata/geometry/error.hpp"
 
@@ -17,6 +18,20 @@ std::vector<Projection> Object::project_all(const std::vector<Vec3>& points, Pro
                       for (std::size_t i = r.begin(); i != r.end(); ++i) out[i] = project(points[i], mode);
                     });
   return out;
+}
+
+void check_chart_id(const Object& object, int chart) {
+  const int n = object.chart_count();
+  if (chart >= 0 && chart < n) return;
+  throw Error(object.name() + ": chart " + std::to_string(chart) + " does not exist; " +
+              (n == 0 ? std::string("the object has no (u, v) chart")
+                      : n == 1 ? std::string("the object has one chart, id 0")
+                               : "the object's chart ids are 0 to " + std::to_string(n - 1)));
+}
+
+ChartDomain Object::chart_domain(int chart) const {
+  check_chart_id(*this, chart);
+  return domain();
 }
 
 SurfaceCoords normalize_coords(const ChartDomain& d, SurfaceCoords c) {

@@ -1,5 +1,6 @@
 #include "strata/geometry/point_io.hpp"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -13,7 +14,7 @@ namespace {
 
 // Splits a line on commas and blanks; parses each field with from_chars so that
 // "1e400", "nan" or "1.5x" are rejected with the exact field in the message.
-bool parse_row(const std::string& line, Vec3& out, std::string& bad_field, int& fields) {
+bool parse_row(const std::string& line, std::array<double, 4>& out, std::string& bad_field, int& fields) {
   fields = 0;
   std::size_t i = 0;
   const auto is_sep = [](char c) { return c == ',' || c == ' ' || c == '\t' || c == '\r'; };
@@ -33,7 +34,7 @@ bool parse_row(const std::string& line, Vec3& out, std::string& bad_field, int& 
       bad_field = field;
       return false;
     }
-    if (fields < 3) out[fields] = value;
+    if (fields < 4) out[fields] = value;
     ++fields;
     i = j;
   }
@@ -59,10 +60,9 @@ bool looks_like_header(const std::string& line) {
   return true;
 }
 
-}  // namespace
-
-std::vector<Vec3> read_triples(std::istream& in, const std::string& source) {
-  std::vector<Vec3> rows;
+// Reads the table's rows of min_fields..max_fields numbers and hands each to `row(values, fields, where)`.
+template <typename Row>
+void read_table(std::istream& in, const std::string& source, int min_fields, int max_fields, Row row) {
   std::string line;
   int line_no = 0;
   bool seen_content = false;
@@ -70,10 +70,10 @@ std::vector<Vec3> read_triples(std::istream& in, const std::string& source) {
     ++line_no;
     if (const auto hash = line.find('#'); hash != std::string::npos) line.erase(hash);
     if (line.find_first_not_of(" \t\r,") == std::string::npos) continue;
-    Vec3 row;
+    std::array<double, 4> values{};
     std::string bad;
     int fields = 0;
-    const bool numeric = parse_row(line, row, bad, fields);
+    const bool numeric = parse_row(line, values, bad, fields);
     if (!numeric && !seen_content && looks_like_header(line)) {  // the one allowed header line
       seen_content = true;
       continue;
@@ -81,10 +81,36 @@ std::vector<Vec3> read_triples(std::istream& in, const std::string& source) {
     seen_content = true;
     const std::string where = source + ":" + std::to_string(line_no) + ": ";
     if (!numeric) throw Error(where + "'" + bad + "' is not a finite number of magnitude at most 1e18");
-    if (fields != 3) throw Error(where + "expected 3 numbers, found " + std::to_string(fields));
-    rows.push_back(row);
+    if (fields < min_fields || fields > max_fields)
+      throw Error(where + "expected " + std::to_string(min_fields) +
+                  (max_fields > min_fields ? " or " + std::to_string(max_fields) : std::string()) +
+                  " numbers, found " + std::to_string(fields));
+    row(values, fields, where);
   }
   if (in.bad()) throw Error("cannot read " + source);
+}
+
+}  // namespace
+
+std::vector<Vec3> read_triples(std::istream& in, const std::string& source) {
+  std::vector<Vec3> rows;
+  read_table(in, source, 3, 3, [&](const std::array<double, 4>& x, int, const std::string&) {
+    rows.emplace_back(x[0], x[1], x[2]);
+  });
+  return rows;
+}
+
+std::vector<SurfaceCoords> read_coords(std::istream& in, const std::string& source) {
+  std::vector<SurfaceCoords> rows;
+  read_table(in, source, 3, 4, [&](const std::array<double, 4>& x, int fields, const std::string& where) {
+    SurfaceCoords c{x[0], x[1], x[2], 0};
+    if (fields == 4) {
+      if (!(x[3] >= 0 && x[3] <= 1e9 && x[3] == std::floor(x[3])))
+        throw Error(where + "chart '" + format_exact(x[3]) + "' is not a chart id (a whole number >= 0)");
+      c.chart = static_cast<int>(x[3]);
+    }
+    rows.push_back(c);
+  });
   return rows;
 }
 
@@ -95,14 +121,16 @@ std::string format_exact(double value) {
 }
 
 void write_projection_csv(std::ostream& out, const std::vector<Projection>& rows) {
-  out << "u,v,z,cx,cy,cz,nx,ny,nz,face\n";
+  out << "u,v,z,cx,cy,cz,nx,ny,nz,face,chart\n";
   for (const Projection& p : rows) {
     if (p.has_uv) out << format_exact(p.coords.u) << ',' << format_exact(p.coords.v) << ',';
     else out << ",,";
     out << format_exact(p.coords.z);
     for (int k = 0; k < 3; ++k) out << ',' << format_exact(p.point[k]);
     for (int k = 0; k < 3; ++k) out << ',' << format_exact(p.normal[k]);
-    out << ',' << p.face << '\n';
+    out << ',' << p.face << ',';
+    if (p.has_uv) out << p.coords.chart;
+    out << '\n';
   }
 }
 

@@ -90,6 +90,7 @@ ChartDomain Surface::domain() const {
 }
 
 Lifted Surface::lift(const SurfaceCoords& coords, ProjectionMode) const {
+  check_chart_id(*this, coords.chart);
   const SurfaceCoords c = normalize_coords(domain(), coords);
   const SurfaceFrame f = frame(c.u, c.v);
   Lifted out;

@@ -53,9 +53,10 @@ TEST(CliGeometry, LiftThenProjectRoundTripsOnTheEgg) {
   ASSERT_EQ(proj.status, 0) << proj.err;
   const auto rows = parse_csv(proj.out);
   ASSERT_EQ(rows.size(), expected.size() + 1);
-  EXPECT_EQ(rows[0], (std::vector<std::string>{"u", "v", "z", "cx", "cy", "cz", "nx", "ny", "nz", "face"}));
+  EXPECT_EQ(rows[0], (std::vector<std::string>{"u", "v", "z", "cx", "cy", "cz", "nx", "ny", "nz", "face", "chart"}));
   for (std::size_t i = 0; i < expected.size(); ++i) {
-    ASSERT_EQ(rows[i + 1].size(), 10u);
+    ASSERT_EQ(rows[i + 1].size(), 11u);
+    EXPECT_EQ(rows[i + 1][10], "0");  // the egg is an atlas of one chart, id 0
     EXPECT_NEAR(std::stod(rows[i + 1][0]), expected[i][0], 1e-10);
     EXPECT_NEAR(std::remainder(std::stod(rows[i + 1][1]) - expected[i][1], 2 * M_PI), 0.0, 1e-10);
     EXPECT_NEAR(std::stod(rows[i + 1][2]), expected[i][2], 1e-10);
@@ -109,11 +110,13 @@ TEST(CliGeometry, ChartNoneSkipsTheChartAndKeepsEverythingElse) {
   ASSERT_EQ(a.size(), 4u);
   ASSERT_EQ(b.size(), 4u);
   for (std::size_t i = 1; i < a.size(); ++i) {
-    ASSERT_EQ(a[i].size(), 10u);
-    ASSERT_EQ(b[i].size(), 10u);
+    ASSERT_EQ(a[i].size(), 11u);
+    ASSERT_EQ(b[i].size(), 11u);
     EXPECT_NE(a[i][0], "");
+    EXPECT_EQ(a[i][10], "0");
     EXPECT_EQ(b[i][0], "");
     EXPECT_EQ(b[i][1], "");
+    EXPECT_EQ(b[i][10], "");  // no chart, no chart id
     for (std::size_t k = 2; k < 10; ++k) EXPECT_EQ(a[i][k], b[i][k]) << "row " << i << " column " << k;
   }
   spit(dir.path / "c.txt", "0.5 0.5 0\n");
@@ -154,6 +157,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"overflow", "1 2 1e999\n", "project --object egg --points in.txt", "1e999"},
         BadCase{"two_numbers", "1 2\n", "project --object egg --points in.txt", "expected 3 numbers"},
         BadCase{"bad_mode", "1 2 3\n", "project --object egg --points in.txt --mode fancy", "--mode"},
+        BadCase{"unknown_chart", "0 0 0.1 1\n", "lift --object egg --coords in.txt", "chart 1 does not exist"},
+        BadCase{"fractional_chart", "0 0 0.1 0.5\n", "lift --object egg --coords in.txt", "not a chart id"},
         BadCase{"outside_chart", "0 0 0\n2.0 0 0\n", "lift --object egg --coords in.txt", "row 2"},
         BadCase{"bad_sphere_radius", "1 2 3\n", "project --object sphere:-1 --points in.txt", "sphere"},
         BadCase{"missing_mesh", "1 2 3\n", "project --object missing.off --points in.txt", "missing.off"},

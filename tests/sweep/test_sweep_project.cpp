@@ -107,7 +107,7 @@ TEST_P(SweepProject, AnswersExactlyOrRefusesInOneLine) {
   std::ifstream in(dir.path / "out.csv");
   std::string line;
   std::getline(in, line);
-  ASSERT_EQ(line, "u,v,z,cx,cy,cz,nx,ny,nz,face");
+  ASSERT_EQ(line, "u,v,z,cx,cy,cz,nx,ny,nz,face,chart");
   Vec3 lo = mesh.vertices[mesh.faces[0][0]], hi = lo;
   for (const auto& f : mesh.faces)
     for (int v : f) lo = lo.cwiseMin(mesh.vertices[v]), hi = hi.cwiseMax(mesh.vertices[v]);
@@ -120,7 +120,8 @@ TEST_P(SweepProject, AnswersExactlyOrRefusesInOneLine) {
     std::stringstream ls(line);
     std::string field;
     while (std::getline(ls, field, ',')) f.push_back(field);
-    ASSERT_EQ(f.size(), 10u) << file << ": row " << row << ": " << line;
+    // getline drops the trailing empty field of a row without chart ("...,face,").
+    ASSERT_TRUE(f.size() == 11u || (f.size() == 10u && line.back() == ',')) << file << ": row " << row << ": " << line;
     const Vec3& p = points[row];
     const double z = std::stod(f[2]);
     const Vec3 c(std::stod(f[3]), std::stod(f[4]), std::stod(f[5]));

@@ -30,8 +30,15 @@ class Object {
   /// True if the object carries a (u, v) chart; without one only closest-mode projection works.
   virtual bool has_chart() const = 0;
 
-  /// Domain of the (u, v) chart. Throws strata::Error if has_chart() is false.
+  /// Domain of the (u, v) chart (chart 0 of an atlas). Throws strata::Error if has_chart() is false.
   virtual ChartDomain domain() const = 0;
+
+  /// Number of charts of the object's atlas: 0 without chart, 1 for analytic surfaces and one-chart
+  /// meshes (texture, radial, disk parameterisation). Chart ids are 0 .. chart_count() - 1.
+  virtual int chart_count() const { return has_chart() ? 1 : 0; }
+
+  /// Domain of chart `chart`. Throws strata::Error for an id outside [0, chart_count()).
+  virtual ChartDomain chart_domain(int chart) const;
 
   /// Projection of p (object frame) onto the surface. Global in closest mode.
   virtual Projection project(const Vec3& p, ProjectionMode mode = ProjectionMode::closest) const = 0;
@@ -59,6 +66,9 @@ class Object {
 /// `chart` ("auto", "texture", "radial", "parameterization" or "none") is where a mesh's (u, v)
 /// come from (MeshObjectOptions::chart); analytic surfaces have their own and accept only "auto".
 std::unique_ptr<Object> make_object(const std::string& spec, const std::string& chart = "auto");
+
+/// Throws strata::Error unless 0 <= chart < object.chart_count(), naming the object and its charts.
+void check_chart_id(const Object& object, int chart);
 
 /// Brings v into the chart's periodic range and checks u (and non-periodic v) against the domain;
 /// throws strata::Error naming the offending coordinate otherwise.

@@ -13,8 +13,12 @@ namespace strata {
 /// `source` names the input in error messages, which give the line number.
 std::vector<Vec3> read_triples(std::istream& in, const std::string& source);
 
-/// CSV header and rows of `strata project`: u,v,z,cx,cy,cz,nx,ny,nz,face (%.17g;
-/// u and v left empty when the projection has no chart).
+/// Reads rows of `strata lift` input: u v z [chart], the chart a whole number >= 0 (default 0).
+/// Same rules as read_triples otherwise.
+std::vector<SurfaceCoords> read_coords(std::istream& in, const std::string& source);
+
+/// CSV header and rows of `strata project`: u,v,z,cx,cy,cz,nx,ny,nz,face,chart (%.17g;
+/// u, v and chart left empty when the projection has no chart).
 void write_projection_csv(std::ostream& out, const std::vector<Projection>& rows);
 
 /// CSV header and rows of `strata lift`: x,y,z,nx,ny,nz (%.17g).

@@ -17,8 +17,11 @@ inline constexpr double kMaxCoordinate = 1e18;
 
 /// Fictitious fingertip coordinates (paper, section 4): (u, v) surface parameters of
 /// the orthogonal projection, z signed normal distance (positive outside).
+/// `chart` names the chart of the object's atlas that (u, v) refer to (0 on one-chart objects:
+/// analytic surfaces, texture, radial and disk charts; docs/mesh-charts.md).
 struct SurfaceCoords {
   double u = 0, v = 0, z = 0;
+  int chart = 0;
 };
 
 /// How a point is related to the object: the exact closest point ("closest"),

@@ -18,6 +18,8 @@ class ScaledObject : public Object {
   Box3 bounds() const override;
   bool has_chart() const override;
   ChartDomain domain() const override;
+  int chart_count() const override { return inner_->chart_count(); }
+  ChartDomain chart_domain(int chart) const override { return inner_->chart_domain(chart); }
   Projection project(const Vec3& p, ProjectionMode mode = ProjectionMode::closest) const override;
   Projection project_near(const Vec3& p, const Projection& previous,
                           ProjectionMode mode = ProjectionMode::closest) const override;
