@@ -97,8 +97,9 @@ ChartSource parse_chart_source(const std::string& name) {
   if (name == "texture") return ChartSource::texture;
   if (name == "radial") return ChartSource::radial;
   if (name == "parameterization" || name == "parameterisation") return ChartSource::parameterization;
+  if (name == "atlas") return ChartSource::atlas;
   if (name == "none") return ChartSource::none;
-  throw Error("unknown chart source '" + name + "': expected auto, texture, radial, parameterization or none");
+  throw Error("unknown chart source '" + name + "': expected auto, texture, radial, parameterization, atlas or none");
 }
 
 const char* chart_source_name(ChartSource source) {
@@ -107,6 +108,7 @@ const char* chart_source_name(ChartSource source) {
     case ChartSource::texture: return "texture";
     case ChartSource::radial: return "radial";
     case ChartSource::parameterization: return "parameterization";
+    case ChartSource::atlas: return "atlas";
     case ChartSource::none: return "none";
   }
   return "none";

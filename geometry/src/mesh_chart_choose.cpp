@@ -1,20 +1,12 @@
-// Which chart a mesh gets: texture coordinates, else radial, else a disk parameterisation, else none.
+// Which chart a mesh gets: texture coordinates, else radial, else a disk parameterisation, else an
+// atlas of charts, else none.
 #include "strata/geometry/error.hpp"
+#include "strata/geometry/mesh_atlas.hpp"
 #include "strata/geometry/mesh_chart.hpp"
 
 namespace strata {
 
 namespace {
-
-constexpr const char* kSupply = "supply an OBJ with texture coordinates (vt) or a genus-0 mesh";
-
-// What is topologically wrong, for the "no chart" message ("genus 3 mesh", "open mesh (12 border edges)").
-std::string topology_problem(const MeshReport& r) {
-  if (!r.manifold()) return "non-manifold mesh";
-  if (r.components > 1) return "mesh with " + std::to_string(r.components) + " connected components";
-  if (r.genus > 0) return "genus " + std::to_string(r.genus) + " mesh";
-  return {};
-}
 
 std::optional<MeshChart> try_build(const ChartAttempt& a, const std::string& label, std::string& why) {
   if (!a.ok) {
@@ -57,7 +49,6 @@ ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, Cha
     }
     if (request == ChartSource::texture) explicit_failure("texture");
   }
-  std::string why_texture = why;
   if (request == ChartSource::radial || request == ChartSource::automatic) {
     out.chart = try_build(radial_chart(mesh, report), label, why);
     if (out.chart) {
@@ -66,7 +57,6 @@ ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, Cha
     }
     if (request == ChartSource::radial) explicit_failure("radial");
   }
-  std::string why_radial = why;
   if (request == ChartSource::parameterization || request == ChartSource::automatic) {
     out.chart = try_build(parameterization_chart(mesh, report), label, why);
     if (out.chart) {
@@ -75,22 +65,18 @@ ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, Cha
     }
     if (request == ChartSource::parameterization) explicit_failure("parameterization");
   }
-  // automatic, nothing worked: say what is wrong and what to supply.
-  const std::string topo = topology_problem(report);
-  if (!topo.empty()) {
-    out.reason = label + ": " + topo + " has no (u, v) chart; " + kSupply;
-  } else if (!report.closed()) {
-    constexpr const char* kSupplyOpen =
-        "supply an OBJ with texture coordinates (vt), a closed genus-0 mesh or a mesh with a single border";
-    if (why.rfind("open mesh with", 0) == 0)
-      out.reason = label + ": " + why + " has no (u, v) chart; " + kSupplyOpen;
-    else
-      out.reason = label + ": open mesh (" + std::to_string(report.border_edges) +
-                   " border edges) has no (u, v) chart: " + why + "; " + kSupplyOpen;
-  } else {
-    out.reason = label + ": mesh has no (u, v) chart (not star-shaped: " + why_radial +
-                 "; disk parameterisation: " + why + "); supply an OBJ with texture coordinates (vt)";
+  if (request == ChartSource::atlas || request == ChartSource::automatic) {
+    auto atlas = std::make_shared<const MeshAtlas>(mesh, AtlasOptions{}, label);
+    if (atlas->size() > 0) {
+      out.atlas = std::move(atlas);
+      out.source = ChartSource::atlas;
+      return out;
+    }
+    why = "no face could be put in a chart (all " + std::to_string(mesh.faces.size()) + " are degenerate)";
+    if (request == ChartSource::atlas) explicit_failure("atlas");
   }
+  // automatic, nothing worked (only a mesh of degenerate faces gets no atlas).
+  out.reason = label + ": mesh has no (u, v) chart: " + why;
   return out;
 }
 

@@ -11,6 +11,7 @@
 
 #include "internal/edge_sides.hpp"
 #include "strata/geometry/error.hpp"
+#include "strata/geometry/mesh_atlas.hpp"
 #include "strata/geometry/mesh_projector.hpp"
 #include "strata/geometry/smooth_shell.hpp"
 
@@ -78,9 +79,36 @@ struct MeshObject::Impl {
     closest_reach = strata::closest_reach(projector.mesh(), projector.bounds().diagonal());
   }
 
-  const MeshChart& chart_or_throw() const {
-    if (!choice.chart) throw Error(choice.reason);
-    return *choice.chart;
+  bool has_chart() const { return choice.chart || choice.atlas; }
+  void require_chart() const {
+    if (!has_chart()) throw Error(choice.reason);
+  }
+
+  // (chart, u, v) of a face point: the one chart's, or the atlas's home chart of the face.
+  bool chart_uv(int face, const Vec3& b, SurfaceCoords& c) const {
+    if (choice.chart) {
+      const Vec2 uv = choice.chart->uv(face, b);
+      c.u = uv.x(), c.v = uv.y(), c.chart = 0;
+      return true;
+    }
+    if (!choice.atlas) return false;
+    const int home = choice.atlas->home_chart(face);
+    if (home < 0) return false;  // a degenerate face, in no chart
+    const Vec2 uv = choice.atlas->uv(home, face, b);
+    c.u = uv.x(), c.v = uv.y(), c.chart = home;
+    return true;
+  }
+
+  const MeshChart& chart_of(int id) const {
+    require_chart();
+    return choice.chart ? *choice.chart : choice.atlas->chart(id);
+  }
+
+  // Face and barycentric coordinates of (u, v) in chart coords.chart (already checked and normalised).
+  ChartLocation locate(const SurfaceCoords& c) const {
+    if (choice.chart) return choice.chart->locate(c.u, c.v);
+    const AtlasLocation l = choice.atlas->locate(c.chart, c.u, c.v);
+    return ChartLocation{l.face, l.barycentric, l.uv_distance};
   }
 
   Projection from_closest(const MeshPoint& m) const {
@@ -91,21 +119,15 @@ struct MeshObject::Impl {
     r.face = m.face;
     r.barycentric = m.barycentric;
     r.ties = m.ties;
-    if (choice.chart) {
-      const Vec2 uv = choice.chart->uv(m.face, m.barycentric);
-      r.coords.u = uv.x();
-      r.coords.v = uv.y();
-      r.has_uv = true;
-    }
+    r.has_uv = chart_uv(m.face, m.barycentric, r.coords);
     return r;
   }
 
   Projection from_shell(const SmoothShell::Point& s) const {
     const Lifted l = shell->lift(s.face, s.barycentric, s.z);
-    const Vec2 uv = choice.chart->uv(s.face, s.barycentric);
     Projection r;
-    r.coords = {uv.x(), uv.y(), s.z};
-    r.has_uv = true;
+    r.coords.z = s.z;
+    r.has_uv = chart_uv(s.face, s.barycentric, r.coords);
     r.point = l.surface_point;
     r.normal = l.normal;
     r.face = s.face;
@@ -127,13 +149,22 @@ std::string MeshObject::name() const {
   s << "mesh " << impl_->label << " (" << impl_->projector.mesh().faces.size() << " triangles, ";
   if (const std::size_t n = impl_->projector.report().triangulated_polygons; n > 0)
     s << n << " polygons triangulated on load, ";
-  s << (impl_->choice.chart ? std::string("chart ") + chart_source_name(impl_->choice.source) : "no chart") << ")";
+  if (impl_->choice.atlas) s << "atlas of " << impl_->choice.atlas->size() << " charts)";
+  else s << (impl_->choice.chart ? std::string("chart ") + chart_source_name(impl_->choice.source) : "no chart") << ")";
   return s.str();
 }
 
 Box3 MeshObject::bounds() const { return impl_->projector.bounds(); }
-bool MeshObject::has_chart() const { return impl_->choice.chart.has_value(); }
-ChartDomain MeshObject::domain() const { return impl_->chart_or_throw().domain(); }
+bool MeshObject::has_chart() const { return impl_->has_chart(); }
+ChartDomain MeshObject::domain() const { return impl_->chart_of(0).domain(); }
+int MeshObject::chart_count() const {
+  return impl_->choice.atlas ? impl_->choice.atlas->size() : impl_->choice.chart ? 1 : 0;
+}
+ChartDomain MeshObject::chart_domain(int chart) const {
+  impl_->require_chart();
+  check_chart_id(*this, chart);
+  return impl_->chart_of(chart).domain();
+}
 
 const SmoothShell& MeshObject::smooth_shell() const {
   std::call_once(impl_->shell_once,
@@ -144,7 +175,7 @@ const SmoothShell& MeshObject::smooth_shell() const {
 Projection MeshObject::project(const Vec3& p, ProjectionMode mode) const {
   require(p.allFinite(), "point to project must have finite coordinates");
   if (mode == ProjectionMode::closest) return impl_->from_closest(impl_->projector.closest(p));
-  impl_->chart_or_throw();
+  impl_->require_chart();
   return impl_->from_shell(smooth_shell().project(p));
 }
 
@@ -162,7 +193,7 @@ Projection MeshObject::project_near(const Vec3& p, const Projection& previous, P
     m.ties = previous.ties;
     return impl_->from_closest(impl_->projector.closest_near(p, m));
   }
-  impl_->chart_or_throw();
+  impl_->require_chart();
   SmoothShell::Point s;
   s.face = previous.face;
   s.barycentric = previous.barycentric;
@@ -172,7 +203,7 @@ Projection MeshObject::project_near(const Vec3& p, const Projection& previous, P
 
 std::vector<Projection> MeshObject::project_all(const std::vector<Vec3>& points, ProjectionMode mode) const {
   if (mode != ProjectionMode::closest) {
-    impl_->chart_or_throw();
+    impl_->require_chart();
     smooth_shell();  // build (or fail) once, before the parallel loop
     return Object::project_all(points, mode);
   }
@@ -184,10 +215,10 @@ std::vector<Projection> MeshObject::project_all(const std::vector<Vec3>& points,
 }
 
 Lifted MeshObject::lift(const SurfaceCoords& coords, ProjectionMode mode) const {
-  const MeshChart& chart = impl_->chart_or_throw();
+  impl_->require_chart();
   check_chart_id(*this, coords.chart);
-  const SurfaceCoords c = normalize_coords(chart.domain(), coords);
-  const ChartLocation loc = chart.locate(c.u, c.v);
+  const SurfaceCoords c = normalize_coords(impl_->chart_of(coords.chart).domain(), coords);
+  const ChartLocation loc = impl_->locate(c);
   if (mode == ProjectionMode::smooth) return smooth_shell().lift(loc.face, loc.barycentric, c.z);
   const TriangleMesh& mesh = impl_->projector.mesh();
   const auto& f = mesh.faces[loc.face];
@@ -213,8 +244,9 @@ const TriangleMesh& MeshObject::mesh() const { return impl_->projector.mesh(); }
 const MeshReport& MeshObject::report() const { return impl_->projector.report(); }
 const MeshProjector& MeshObject::projector() const { return impl_->projector; }
 const MeshChart* MeshObject::chart() const { return impl_->choice.chart ? &*impl_->choice.chart : nullptr; }
+const MeshAtlas* MeshObject::atlas() const { return impl_->choice.atlas.get(); }
 ChartSource MeshObject::chart_source() const {
-  return impl_->choice.chart ? impl_->choice.source : ChartSource::none;
+  return impl_->has_chart() ? impl_->choice.source : ChartSource::none;
 }
 const std::string& MeshObject::no_chart_reason() const { return impl_->choice.reason; }
 const Vec3& MeshObject::offset() const { return impl_->offset; }

@@ -63,6 +63,12 @@ void check_inputs(const Object& object, const Hand& hand, const PlanRequest& req
   validate_hand(hand);
   require(object.has_chart(), "object '" + object.name() +
                                   "' has no (u, v) chart; the planner moves fingers in chart coordinates");
+  // Fingers relocate in one chart's (u, v); moving between the charts of an atlas (genus >= 1,
+  // several borders or components) is not planned yet (docs/planner.md, "Known limitations").
+  require(object.chart_count() == 1,
+          "object '" + object.name() + "' has an atlas of " + std::to_string(object.chart_count()) +
+              " charts; the planner relocates fingers within one (u, v) chart and cannot plan on it yet "
+              "(a closed genus-0 mesh gets one chart with --chart parameterization)");
   // No bound from the smooth shell's reach: a lifted fingertip follows lift(u, v, z) at any
   // height, and its clearance is checked with exact distances (collision.hpp), not assumed.
 }

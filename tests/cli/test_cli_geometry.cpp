@@ -75,25 +75,39 @@ TEST(CliGeometry, StandardInputAndOutput) {
   EXPECT_NEAR(std::stod(rows[1][3]), 1.5, 1e-15);  // foot point x
 }
 
-TEST(CliGeometry, MeshWithoutChartProjectsWithEmptyUV) {
+TEST(CliGeometry, GenusThreeMeshProjectsToAnAtlasChartAndLiftsBack) {
+  // elephant.off (genus 3) has no single chart: its points get (u, v) in one of an atlas's
+  // charts, named in the chart column, and lift with that fourth column returns the foot point.
   ScratchDir dir;
-  spit(dir.path / "p.txt", "0 0 0\n0.3 0.1 0.2\n");
-  RunResult r = run_strata("project --object '" + kMeshDir + "/elephant.off' --points p.txt", dir.path);
+  spit(dir.path / "p.txt", "0 0 0\n0.3 0.1 0.2\n-0.2 0.4 0.1\n");
+  const std::string mesh = "'" + kMeshDir + "/elephant.off'";
+  RunResult r = run_strata("project --object " + mesh + " --points p.txt", dir.path);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto rows = parse_csv(r.out);
-  ASSERT_EQ(rows.size(), 3u);
-  EXPECT_EQ(rows[1][0], "");
-  EXPECT_EQ(rows[1][1], "");
-  EXPECT_GE(std::stoi(rows[1][9]), 0);
-  // lift and smooth mode need a chart: refused with a message that says what to supply.
-  spit(dir.path / "c.txt", "0 0 0.1\n");
-  RunResult lift = run_strata("lift --object '" + kMeshDir + "/elephant.off' --coords c.txt", dir.path);
-  EXPECT_EQ(lift.status, 2);
-  EXPECT_NE(lift.err.find("chart"), std::string::npos) << lift.err;
-  EXPECT_EQ(count_lines(lift.err), 1) << lift.err;
-  RunResult smooth = run_strata("project --mode smooth --object '" + kMeshDir + "/elephant.off' --points p.txt", dir.path);
-  EXPECT_EQ(smooth.status, 2);
-  EXPECT_NE(smooth.err.find("chart"), std::string::npos) << smooth.err;
+  ASSERT_EQ(rows.size(), 4u);
+  std::ostringstream coords, expected;
+  coords.precision(17);
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    ASSERT_EQ(rows[i].size(), 11u);
+    ASSERT_NE(rows[i][0], "");
+    ASSERT_NE(rows[i][10], "");
+    EXPECT_GE(std::stoi(rows[i][10]), 0);
+    coords << rows[i][0] << ' ' << rows[i][1] << " 0 " << rows[i][10] << '\n';
+  }
+  spit(dir.path / "c.txt", coords.str());
+  RunResult lift = run_strata("lift --object " + mesh + " --coords c.txt", dir.path);
+  ASSERT_EQ(lift.status, 0) << lift.err;
+  const auto lifted = parse_csv(lift.out);
+  ASSERT_EQ(lifted.size(), 4u);
+  for (std::size_t i = 1; i < rows.size(); ++i)
+    for (int k = 0; k < 3; ++k)  // the foot point (cx, cy, cz), to 1e-9 of elephant's ~1.7 diagonal
+      EXPECT_NEAR(std::stod(lifted[i][k]), std::stod(rows[i][3 + k]), 2e-9) << "row " << i;
+  // A chart id the atlas does not have is refused in one line.
+  spit(dir.path / "bad.txt", "0.5 0.5 0 100000\n");
+  RunResult bad = run_strata("lift --object " + mesh + " --coords bad.txt", dir.path);
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("chart 100000 does not exist"), std::string::npos) << bad.err;
+  EXPECT_EQ(count_lines(bad.err), 1) << bad.err;
 }
 
 TEST(CliGeometry, ChartNoneSkipsTheChartAndKeepsEverythingElse) {

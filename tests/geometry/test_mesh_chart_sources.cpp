@@ -5,6 +5,7 @@
 
 #include "strata/geometry/analytic_surfaces.hpp"
 #include "strata/geometry/error.hpp"
+#include "strata/geometry/mesh_atlas.hpp"
 #include "strata/geometry/mesh_chart.hpp"
 #include "strata/geometry/mesh_io.hpp"
 #include "strata/geometry/tessellate.hpp"
@@ -150,22 +151,23 @@ TEST(ChooseChart, AutomaticOrderAndMessages) {
 
   const TriangleMesh elephant = load_mesh(mesh_path("elephant.off"));
   const MeshReport er = validate_mesh(elephant);
-  const ChartChoice none = choose_chart(elephant, er, ChartSource::automatic, "elephant.off");
-  EXPECT_FALSE(none.chart.has_value());
-  EXPECT_EQ(none.reason,
-            "elephant.off: genus 3 mesh has no (u, v) chart; supply an OBJ with texture coordinates (vt) or a "
-            "genus-0 mesh");
+  // Genus 3: no single chart, so automatic falls through to an atlas of several.
+  const ChartChoice many = choose_chart(elephant, er, ChartSource::automatic, "elephant.off");
+  EXPECT_FALSE(many.chart.has_value());
+  ASSERT_TRUE(many.atlas);
+  EXPECT_EQ(many.source, ChartSource::atlas);
+  EXPECT_GT(many.atlas->size(), 1);
   try {
     choose_chart(elephant, er, ChartSource::parameterization, "elephant.off");
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("genus 3"), std::string::npos) << e.what();
   }
-
-  const TriangleMesh knot = load_mesh(mesh_path("knot1.off"));
-  const ChartChoice k = choose_chart(knot, validate_mesh(knot), ChartSource::automatic, "knot1.off");
-  EXPECT_FALSE(k.chart.has_value());
-  EXPECT_NE(k.reason.find("knot1.off: genus 1 mesh has no (u, v) chart; supply"), std::string::npos) << k.reason;
+  // An explicit atlas on a genus-0 mesh that would get a disk map automatically.
+  const ChartChoice egg_atlas = choose_chart(bare, validate_mesh(bare), ChartSource::atlas, "egg");
+  EXPECT_EQ(egg_atlas.source, ChartSource::atlas);
+  ASSERT_TRUE(egg_atlas.atlas);
+  EXPECT_FALSE(egg_atlas.chart.has_value());
 
   EXPECT_FALSE(choose_chart(egg, validate_mesh(egg), ChartSource::none, "egg").chart.has_value());
 }

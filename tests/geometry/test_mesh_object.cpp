@@ -7,6 +7,7 @@
 
 #include "strata/geometry/analytic_surfaces.hpp"
 #include "strata/geometry/error.hpp"
+#include "strata/geometry/mesh_atlas.hpp"
 #include "strata/geometry/mesh_object.hpp"
 #include "strata/geometry/mesh_projector.hpp"
 #include "strata/geometry/smooth_shell.hpp"
@@ -116,9 +117,11 @@ TEST(MeshObject, SmoothModeRoundTripsInsideTheShell) {
 
 TEST(MeshObject, MeshWithoutChartStillProjectsAndLiftSaysWhatToSupply) {
   for (const char* name : {"elephant.off", "knot1.off"}) {
-    const MeshObject obj(mesh_path(name));
+    const MeshObject obj(mesh_path(name), MeshObjectOptions{ChartSource::none});
     EXPECT_FALSE(obj.has_chart());
+    EXPECT_EQ(obj.chart_count(), 0);
     EXPECT_EQ(obj.chart(), nullptr);
+    EXPECT_EQ(obj.atlas(), nullptr);
     EXPECT_NE(obj.name().find("no chart"), std::string::npos);
     // Closest projection works and equals the projector's exact closest point.
     std::mt19937 rng(9);
@@ -132,8 +135,7 @@ TEST(MeshObject, MeshWithoutChartStillProjectsAndLiftSaysWhatToSupply) {
       EXPECT_NEAR(std::abs(q.coords.z), (p - q.point).norm(), 1e-12 * box.diagonal());
       EXPECT_EQ(q.coords.z, obj.projector().closest(p).signed_distance);
     }
-    const std::string expected = std::string(name) + ": genus " + (std::string(name) == "elephant.off" ? "3" : "1") +
-                                 " mesh has no (u, v) chart; supply an OBJ with texture coordinates (vt) or a genus-0 mesh";
+    const std::string expected = std::string(name) + ": the (u, v) chart was turned off (chart source none)";
     EXPECT_EQ(obj.no_chart_reason(), expected);
     for (ProjectionMode mode : {ProjectionMode::closest, ProjectionMode::smooth}) {
       try {
@@ -145,6 +147,38 @@ TEST(MeshObject, MeshWithoutChartStillProjectsAndLiftSaysWhatToSupply) {
     }
     EXPECT_THROW(obj.domain(), Error);
     EXPECT_THROW(obj.project(box.center(), ProjectionMode::smooth), Error);
+  }
+}
+
+TEST(MeshObject, GenusAndBordersGetAnAtlasThatProjectsAndLiftsBack) {
+  // Genus 3, genus 1, three borders: no single chart exists, an atlas does.
+  for (const char* name : {"elephant.off", "knot1.off", "head.off"}) {
+    const MeshObject obj(mesh_path(name));
+    ASSERT_TRUE(obj.has_chart()) << obj.no_chart_reason();
+    EXPECT_EQ(obj.chart_source(), ChartSource::atlas);
+    ASSERT_NE(obj.atlas(), nullptr);
+    EXPECT_GT(obj.chart_count(), 1);
+    EXPECT_EQ(obj.chart(), nullptr);
+    EXPECT_NE(obj.name().find("atlas of"), std::string::npos) << obj.name();
+    EXPECT_THROW(obj.lift({0.5, 0.5, 0, obj.chart_count()}), Error);
+    // Surface points (seeded random face points) project to (chart, u, v, 0) and lift back to
+    // themselves in both modes; the chart is the face's home chart.
+    const TriangleMesh& mesh = obj.mesh();
+    const double tol = 1e-9 * obj.bounds().diagonal();
+    std::mt19937 rng(5);
+    std::uniform_int_distribution<int> face(0, static_cast<int>(mesh.faces.size()) - 1);
+    for (int i = 0; i < 200; ++i) {
+      const int f = face(rng);
+      const Vec3 x = test_chart::point_on(mesh, f, test::random_barycentric(rng));
+      const Projection q = obj.project(x);
+      ASSERT_TRUE(q.has_uv);
+      EXPECT_EQ(q.coords.chart, obj.atlas()->home_chart(q.face));
+      EXPECT_NEAR(q.coords.z, 0, tol);
+      for (ProjectionMode mode : {ProjectionMode::closest, ProjectionMode::smooth}) {
+        const Lifted l = obj.lift({q.coords.u, q.coords.v, 0, q.coords.chart}, mode);
+        EXPECT_LE((l.point - x).norm(), tol) << name << " face " << f;
+      }
+    }
   }
 }
 
@@ -237,12 +271,10 @@ TEST(MeshObject, OpenMeshes) {
   // mushroom.off is open with one border (a disk): it gets a disk parameterisation.
   const MeshObject mushroom(mesh_path("mushroom.off"));
   EXPECT_EQ(mushroom.chart_source(), ChartSource::parameterization) << mushroom.no_chart_reason();
-  // head.off has three borders: no chart, and the message says what to supply.
+  // head.off has three borders: no single chart, an atlas.
   const MeshObject head(mesh_path("head.off"));
-  EXPECT_FALSE(head.has_chart());
-  EXPECT_EQ(head.no_chart_reason(),
-            "head.off: open mesh with 3 borders has no (u, v) chart; supply an OBJ with texture coordinates (vt), "
-            "a closed genus-0 mesh or a mesh with a single border");
+  EXPECT_EQ(head.chart_source(), ChartSource::atlas);
+  EXPECT_GT(head.chart_count(), 1);
 }
 
 }  // namespace

@@ -60,7 +60,10 @@ TEST(ObjectSpec, ChartSourceByName) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("applies to meshes only"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(make_object(path, "atlas"), Error);
+  auto atlas = make_object(path, "atlas");
+  EXPECT_GT(atlas->chart_count(), 1);
+  EXPECT_GE(atlas->project({2, 0, 0}).coords.chart, 0);
+  EXPECT_THROW(make_object(path, "atlases"), Error);
 }
 
 TEST(ObjectSpec, ErrorsNameTheProblem) {

@@ -14,10 +14,13 @@
 
 namespace strata {
 
-/// Where a mesh's (u, v) chart comes from. automatic: texture, else radial, else parameterization, else none.
-enum class ChartSource { automatic, texture, radial, parameterization, none };
+class MeshAtlas;
 
-/// "auto", "texture", "radial", "parameterization", "none" -> ChartSource; throws strata::Error otherwise.
+/// Where a mesh's (u, v) chart comes from. automatic: texture, else radial, else parameterization,
+/// else an atlas of several charts (MeshAtlas), else none.
+enum class ChartSource { automatic, texture, radial, parameterization, atlas, none };
+
+/// "auto", "texture", "radial", "parameterization", "atlas", "none" -> ChartSource; throws strata::Error otherwise.
 ChartSource parse_chart_source(const std::string& name);
 /// The name parse_chart_source accepts.
 const char* chart_source_name(ChartSource source);
@@ -103,12 +106,13 @@ ChartAttempt parameterization_chart(const TriangleMesh& mesh, const MeshReport& 
 
 /// The chart a mesh gets for a requested source, or why it gets none.
 struct ChartChoice {
-  std::optional<MeshChart> chart;            ///< empty when the mesh has no chart
+  std::optional<MeshChart> chart;            ///< the one chart (texture, radial, parameterization)
+  std::shared_ptr<const MeshAtlas> atlas;    ///< or the atlas (source atlas); both empty: no chart
   ChartSource source = ChartSource::none;    ///< the source actually used
   std::string reason;                        ///< without chart: what is wrong and what to supply
 };
 
-/// Builds the chart for `request` (ChartSource::automatic: texture, radial, parameterization, in that order).
+/// Builds the chart for `request` (ChartSource::automatic: texture, radial, parameterization, atlas, in that order).
 /// An explicit source that cannot be built throws strata::Error with the reason; automatic falls back to
 /// no chart and stores a reason such as "elephant.off: genus 3 mesh has no (u, v) chart; supply ...".
 ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, ChartSource request,

@@ -13,6 +13,7 @@
 
 namespace strata {
 
+class MeshAtlas;
 class MeshProjector;
 class SmoothShell;
 
@@ -38,8 +39,11 @@ class MeshObject final : public Object {
   std::string name() const override;
   Box3 bounds() const override;
   bool has_chart() const override;
-  /// Throws strata::Error with the reason (and what to supply) without a chart.
+  /// Chart 0's domain. Throws strata::Error with the reason (and what to supply) without a chart.
   ChartDomain domain() const override;
+  /// 1 for a one-chart mesh, the atlas's size for an atlas, 0 without chart.
+  int chart_count() const override;
+  ChartDomain chart_domain(int chart) const override;
   /// closest: exact closest point, (u, v) from the chart (has_uv false without one).
   /// smooth: SmoothShell::project; needs a chart and p inside the shell, else strata::Error.
   Projection project(const Vec3& p, ProjectionMode mode = ProjectionMode::closest) const override;
@@ -62,8 +66,10 @@ class MeshObject final : public Object {
   const MeshReport& report() const;
   /// The closest-point projector.
   const MeshProjector& projector() const;
-  /// The chart, or nullptr.
+  /// The one chart (texture, radial, parameterization), or nullptr (atlas or no chart).
   const MeshChart* chart() const;
+  /// The atlas (chart source atlas), or nullptr.
+  const MeshAtlas* atlas() const;
   /// The chart source in use (ChartSource::none without chart).
   ChartSource chart_source() const;
   /// Without chart: why, and what to supply ("elephant.off: genus 3 mesh has no (u, v) chart; ..."). Else empty.

@@ -1,0 +1,174 @@
+// MeshAtlas: grown charts (atlas_grow.cpp), each parameterised onto a disk, and the lookups
+// between global faces and chart-local ones.
+#include "strata/geometry/mesh_atlas.hpp"
+
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <limits>
+#include <optional>
+#include <unordered_map>
+
+#include "atlas_grow.hpp"
+#include "strata/geometry/error.hpp"
+#include "strata/geometry/mesh_io.hpp"
+
+namespace strata {
+
+namespace {
+
+// The chart's faces as a mesh of their own (vertices renumbered in order of first use).
+TriangleMesh submesh(const TriangleMesh& mesh, const std::vector<int>& faces) {
+  TriangleMesh out;
+  std::unordered_map<int, int> local;
+  local.reserve(2 * faces.size());
+  out.faces.reserve(faces.size());
+  for (int f : faces) {
+    std::array<int, 3> t{};
+    for (int k = 0; k < 3; ++k) {
+      const auto [it, fresh] = local.emplace(mesh.faces[f][k], static_cast<int>(out.vertices.size()));
+      if (fresh) out.vertices.push_back(mesh.vertices[mesh.faces[f][k]]);
+      t[k] = it->second;
+    }
+    out.faces.push_back(t);
+  }
+  return out;
+}
+
+// The disk parameterisation of one grown chart, or nothing if it fails the bijectivity check.
+std::optional<MeshChart> parameterise(const TriangleMesh& mesh, const detail::GrownChart& grown,
+                                      const std::string& label) {
+  MeshReport disk;  // what grow_charts guarantees: one manifold component without degenerate faces
+  disk.components = 1;
+  const ChartAttempt a = parameterization_chart(submesh(mesh, grown.faces), disk);
+  if (!a.ok) return std::nullopt;
+  try {
+    return MeshChart(a.corner_uv, a.domain, label);
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+struct MeshAtlas::Impl {
+  std::vector<MeshChart> charts;
+  std::vector<std::vector<int>> faces;          // per chart: local face -> global face
+  std::vector<int> member_start;                // CSR per global face: (chart, local face) pairs
+  std::vector<std::pair<int, int>> members;
+  std::vector<int> home;
+  AtlasStats stats;
+
+  int local_face(int id, int face) const {
+    for (int m = member_start[face]; m < member_start[face + 1]; ++m)
+      if (members[m].first == id) return members[m].second;
+    return -1;
+  }
+};
+
+MeshAtlas::MeshAtlas(const TriangleMesh& mesh, const AtlasOptions& options, const std::string& label)
+    : impl_(std::make_unique<Impl>()) {
+  require(!mesh.faces.empty(), label + ": cannot build an atlas of an empty mesh");
+  require(options.cone_degrees > 0 && options.cone_degrees < 180 && options.radius > 0 &&
+              options.core_fraction > 0 && options.core_fraction <= 1,
+          label + ": atlas options must have 0 < cone < 180 degrees, radius > 0 and 0 < core fraction <= 1");
+  const std::vector<detail::GrownChart> grown = detail::grow_charts(mesh, options);
+  std::vector<std::optional<MeshChart>> built(grown.size());
+  tbb::parallel_for(std::size_t{0}, grown.size(), [&](std::size_t i) {
+    built[i] = parameterise(mesh, grown[i], label + " chart " + std::to_string(i));
+  });
+
+  Impl& m = *impl_;
+  const std::size_t nf = mesh.faces.size();
+  std::vector<std::vector<std::pair<int, int>>> per_face(nf);
+  std::vector<double> home_rank(nf, std::numeric_limits<double>::infinity());
+  m.home.assign(nf, -1);
+  for (std::size_t i = 0; i < grown.size(); ++i) {
+    if (!built[i]) {
+      ++m.stats.failed_charts;
+      continue;
+    }
+    const int id = static_cast<int>(m.charts.size());
+    m.charts.push_back(std::move(*built[i]));
+    m.faces.push_back(grown[i].faces);
+    for (std::size_t local = 0; local < grown[i].faces.size(); ++local) {
+      const int f = grown[i].faces[local];
+      per_face[f].emplace_back(id, static_cast<int>(local));
+      // Home: a core membership beats any other; then the nearest seed; then the lower id.
+      const double rank = grown[i].distance[local] + (grown[i].core[local] ? 0.0 : 1e300);
+      if (rank < home_rank[f]) home_rank[f] = rank, m.home[f] = id;
+    }
+  }
+  m.member_start.assign(nf + 1, 0);
+  for (std::size_t f = 0; f < nf; ++f) {
+    m.member_start[f + 1] = m.member_start[f] + static_cast<int>(per_face[f].size());
+    m.members.insert(m.members.end(), per_face[f].begin(), per_face[f].end());
+    if (per_face[f].empty()) ++m.stats.uncovered_faces;
+  }
+  m.stats.charts = m.charts.size();
+  m.stats.mean_charts_per_face = static_cast<double>(m.members.size()) / static_cast<double>(nf);
+  for (std::size_t f = 0; f < nf; ++f) {
+    const auto& t = mesh.faces[f];
+    const Vec3 n = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]);
+    if (n.norm() == 0) ++m.stats.degenerate_faces;
+  }
+}
+
+MeshAtlas::~MeshAtlas() = default;
+MeshAtlas::MeshAtlas(MeshAtlas&&) noexcept = default;
+MeshAtlas& MeshAtlas::operator=(MeshAtlas&&) noexcept = default;
+
+int MeshAtlas::size() const { return static_cast<int>(impl_->charts.size()); }
+
+const MeshChart& MeshAtlas::chart(int id) const {
+  require(id >= 0 && id < size(), "chart " + std::to_string(id) + " does not exist; the atlas's chart ids are 0 to " +
+                                      std::to_string(size() - 1));
+  return impl_->charts[id];
+}
+
+int MeshAtlas::global_face(int id, int local) const {
+  chart(id);
+  require(local >= 0 && local < static_cast<int>(impl_->faces[id].size()),
+          "chart " + std::to_string(id) + " has no local face " + std::to_string(local));
+  return impl_->faces[id][local];
+}
+
+std::vector<int> MeshAtlas::charts_of(int face) const {
+  require(face >= 0 && face < static_cast<int>(impl_->home.size()), "face " + std::to_string(face) + " does not exist");
+  std::vector<int> out;
+  for (int m = impl_->member_start[face]; m < impl_->member_start[face + 1]; ++m) out.push_back(impl_->members[m].first);
+  return out;
+}
+
+int MeshAtlas::home_chart(int face) const {
+  require(face >= 0 && face < static_cast<int>(impl_->home.size()), "face " + std::to_string(face) + " does not exist");
+  return impl_->home[face];
+}
+
+Vec2 MeshAtlas::uv(int id, int face, const Vec3& barycentric) const {
+  const MeshChart& c = chart(id);
+  const int local = face >= 0 && face < static_cast<int>(impl_->home.size()) ? impl_->local_face(id, face) : -1;
+  require(local >= 0, "face " + std::to_string(face) + " is not in chart " + std::to_string(id));
+  return c.uv(local, barycentric);
+}
+
+AtlasLocation MeshAtlas::locate(int id, double u, double v) const {
+  const ChartLocation l = chart(id).locate(u, v);
+  return AtlasLocation{impl_->faces[id][l.face], l.barycentric, l.uv_distance};
+}
+
+SurfaceCoords MeshAtlas::convert(const SurfaceCoords& coords, int to) const {
+  chart(to);  // a bad id is refused before any work
+  const AtlasLocation l = locate(coords.chart, coords.u, coords.v);
+  const int local = impl_->local_face(to, l.face);
+  require(local >= 0, "the point (" + std::to_string(coords.u) + ", " + std::to_string(coords.v) + ") of chart " +
+                          std::to_string(coords.chart) + " is not in chart " + std::to_string(to));
+  const Vec2 uv = impl_->charts[to].uv(local, l.barycentric);
+  return SurfaceCoords{uv.x(), uv.y(), coords.z, to};
+}
+
+const AtlasStats& MeshAtlas::stats() const { return impl_->stats; }
+
+}  // namespace strata
