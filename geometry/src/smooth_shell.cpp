@@ -36,7 +36,7 @@ struct SmoothShell::Impl {
   std::vector<FaceFrame> frames;
   std::vector<int> vf_offset, vf_ids;  // vertex -> incident faces (CSR)
   smooth_detail::ThicknessLimits limits;
-  smooth_detail::BoxBvh bvh;           // prism boxes at |z| <= thickness (padded)
+  smooth_detail::BoxBvh bvh;           // prism boxes at |z| <= each face's thickness (padded)
   double diagonal = 0;
   std::vector<int> folded;            // faces left out of the shell (see docs)
 
@@ -47,7 +47,7 @@ struct SmoothShell::Impl {
     return fa < fb;
   }
   FaceHit solve(int f, const Vec3& p) const {
-    return smooth_detail::solve_face(frames[f], p, limits.thickness);
+    return smooth_detail::solve_face(frames[f], p, limits.face_thickness[f]);
   }
   void ring(int f, std::vector<int>& out) const {
     out.clear();
@@ -163,7 +163,7 @@ SmoothShell::SmoothShell(const TriangleMesh& mesh) : impl_(std::make_unique<Impl
   const double pad = 1e-8 * m.diagonal;
   std::vector<Box3> boxes(nf);
   for (int f = 0; f < nf; ++f) {
-    boxes[f] = smooth_detail::prism_box(m.frames[f], m.limits.thickness);
+    boxes[f] = smooth_detail::prism_box(m.frames[f], m.limits.face_thickness[f]);
     boxes[f].lo.array() -= pad;
     boxes[f].hi.array() += pad;
   }
@@ -203,14 +203,19 @@ void SmoothShell::Impl::outside(const Vec3& p) const {
   std::ostringstream msg;
   msg.precision(6);
   if (!p.allFinite()) throw Error("smooth projection: the point " + fmt_point(p) + " is not finite");
+  int nearest_face = -1;
+  double nearest = std::numeric_limits<double>::infinity();
   const double d = bvh.nearest(p, [&](int f) {
     const auto& t = mesh.faces[f];
-    return (p - smooth_detail::closest_on_triangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]],
-                                                   mesh.vertices[t[2]])).norm();
+    const double e = (p - smooth_detail::closest_on_triangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]],
+                                                             mesh.vertices[t[2]])).norm();
+    if (e < nearest) nearest = e, nearest_face = f;
+    return e;
   });
+  const double there = nearest_face >= 0 ? limits.face_thickness[nearest_face] : limits.thickness;
   msg << "smooth projection: the point " << fmt_point(p) << " is outside the smooth shell of the mesh: "
-      << "its distance to the mesh is " << d << ", the shell half-thickness is " << limits.thickness
-      << " (|z| <= " << limits.thickness << "); move the point closer or use closest mode";
+      << "its distance to the mesh is " << d << ", the shell half-thickness there is " << there
+      << " (|z| <= " << there << "; " << limits.thickness << " everywhere); move the point closer or use closest mode";
   throw Error(msg.str());
 }
 
@@ -278,6 +283,11 @@ SmoothShell::Point SmoothShell::project_near(const Vec3& p, const Point& previou
 }
 
 double SmoothShell::thickness() const { return impl_->limits.thickness; }
+double SmoothShell::face_thickness(int face) const {
+  require(face >= 0 && face < static_cast<int>(impl_->limits.face_thickness.size()),
+          "smooth shell: face " + std::to_string(face) + " does not exist");
+  return impl_->limits.face_thickness[face];
+}
 const std::vector<Vec3>& SmoothShell::vertex_normals() const { return impl_->normals; }
 double SmoothShell::jacobian_limit() const { return impl_->limits.jacobian; }
 double SmoothShell::overlap_limit() const { return impl_->limits.overlap; }

@@ -70,7 +70,8 @@ bool hulls_intersect(const std::array<Vec3, 6>& a, const std::array<Vec3, 6>& b,
 struct ThicknessLimits {
   double jacobian = 0;  // smallest |z| with a vanishing prism Jacobian
   double overlap = 0;   // smallest |z| at which hulls of vertex-disjoint prisms meet (>= the value searched up to)
-  double thickness = 0; // the result after safety factors and the cap
+  double thickness = 0; // the result after safety factors and the cap: the smallest face thickness
+  std::vector<double> face_thickness; // per face (0 for degenerate and folded faces): |z| <= it inverts
   long folded_faces = 0;        // faces with a folded corner (left out)
   long intersecting_pairs = 0;  // vertex-disjoint face pairs that intersect or nearly touch (left out)
   std::vector<int> defect_faces; // the faces of those pairs, ascending

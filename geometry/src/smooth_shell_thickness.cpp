@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 
+#include <mutex>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -64,51 +65,67 @@ ThicknessLimits compute_thickness(const TriangleMesh& mesh, const std::vector<Fa
                                   const std::vector<Vec3>& normals, double diagonal) {
   ThicknessLimits out;
   const int nf = static_cast<int>(frames.size());
+  const auto skipped = [&](int f) { return frames[f].degenerate || frames[f].folded; };
 
-  // Jacobian bound.
-  double jac = kInf;
+  // Jacobian bound of each face, then the smallest over the faces sharing a vertex with it: a
+  // face's thickness stays below the Jacobian limit of every neighbour, so that two adjacent
+  // prisms, each at its own height, lie inside the pair at the larger height, where both
+  // Jacobians are positive (docs/smooth-shell.md, "Per-face thickness").
+  std::vector<double> jac(nf, kInf);
   for (int f = 0; f < nf; ++f) {
     const FaceFrame& fr = frames[f];
     if (fr.folded) ++out.folded_faces;
-    if (fr.degenerate || fr.folded) continue;
+    if (skipped(f)) continue;
     for (int k = 0; k < 3; ++k) {
       const Vec3& n = normals[mesh.faces[f][k]];
       const double q0 = det3(fr.E1, fr.E2, n);  // > 0: checked when the face was marked
       const double q1 = det3(fr.N1, fr.E2, n) + det3(fr.E1, fr.N2, n);
       const double q2 = det3(fr.N1, fr.N2, n);
-      jac = std::min(jac, smallest_abs_root(q0, q1, q2));
+      jac[f] = std::min(jac[f], smallest_abs_root(q0, q1, q2));
     }
   }
-  out.jacobian = jac;
-  const double upper = std::min(kJacobianSafety * jac, kCapFraction * diagonal);
-  const double t_hi = upper / kOverlapSafety;
+  out.jacobian = nf > 0 ? *std::min_element(jac.begin(), jac.end()) : kInf;
+  std::vector<double> vertex_jac(mesh.vertices.size(), kInf);
+  for (int f = 0; f < nf; ++f)
+    for (int v : mesh.faces[f]) vertex_jac[v] = std::min(vertex_jac[v], jac[f]);
+  std::vector<double> cap(nf, 0);
+  for (int f = 0; f < nf; ++f) {
+    if (skipped(f)) continue;
+    double star = kInf;
+    for (int v : mesh.faces[f]) star = std::min(star, vertex_jac[v]);
+    cap[f] = std::min(kJacobianSafety * star, kCapFraction * diagonal);
+  }
 
-  // Overlap bound, searched up to t_hi (beyond it the overlap bound does not matter).
+  // Overlap bound of each face: the smallest height at which its prism's hull meets the hull of a
+  // vertex-disjoint face's prism at the same height, searched up to the face's cap / safety
+  // (beyond it the bound does not matter). Faces are found through a BVH of the face boxes
+  // queried with the prism box grown by the height (the other prism lies within it of its face).
   std::vector<Box3> boxes(nf);
-  for (int f = 0; f < nf; ++f) boxes[f] = prism_box(frames[f], t_hi);
+  for (int f = 0; f < nf; ++f) boxes[f] = prism_box(frames[f], 0);
   BoxBvh bvh;
   bvh.build(boxes);
   const double eps = 1e-12 * diagonal;
-  std::vector<double> face_limit(nf, t_hi);
-  std::atomic<long> intersecting{0};
-  std::vector<std::atomic<char>> defect(nf);
-  for (auto& d : defect) d = 0;
+  std::vector<double> face_limit(nf, 0);
+  std::mutex defect_mutex;
+  std::vector<std::pair<int, int>> defect_pairs;
   tbb::parallel_for(tbb::blocked_range<int>(0, nf), [&](const tbb::blocked_range<int>& range) {
     for (int i = range.begin(); i != range.end(); ++i) {
-      if (frames[i].degenerate || frames[i].folded) continue;
-      double t = t_hi;
-      bvh.overlapping(prism_box(frames[i], t), [&](int j) {
-        if (j <= i || frames[j].degenerate || frames[j].folded || share_vertex(mesh.faces[i], mesh.faces[j])) return;
+      if (skipped(i)) continue;
+      double t = cap[i] / kOverlapSafety;
+      Box3 query = prism_box(frames[i], t);
+      query.lo.array() -= t;
+      query.hi.array() += t;
+      bvh.overlapping(query, [&](int j) {
+        if (j == i || skipped(j) || share_vertex(mesh.faces[i], mesh.faces[j])) return;
         if (!boxes_overlap(prism_box(frames[i], t), prism_box(frames[j], t))) return;
         if (!hulls_intersect(prism_points(frames[i], t), prism_points(frames[j], t), eps)) return;
         // Defect pair: the triangles intersect or nearly touch (self-intersecting mesh,
         // closer than kDefectFraction of their edge length). No useful thickness exists
-        // there; the pair is counted, its faces reported, and it is left out of the bound.
+        // there; the pair is recorded, its faces reported, and it is left out of the bound.
         const double t_defect = kDefectFraction * std::min(edge_scale(frames[i]), edge_scale(frames[j]));
         if (t_defect >= t || hulls_intersect(prism_points(frames[i], t_defect), prism_points(frames[j], t_defect), eps)) {
-          ++intersecting;
-          defect[i] = 1;
-          defect[j] = 1;
+          const std::lock_guard<std::mutex> lock(defect_mutex);
+          defect_pairs.emplace_back(std::min(i, j), std::max(i, j));
           return;
         }
         double lo = t_defect, hi = t;
@@ -124,11 +141,23 @@ ThicknessLimits compute_thickness(const TriangleMesh& mesh, const std::vector<Fa
       face_limit[i] = t;
     }
   });
-  out.overlap = nf > 0 ? *std::min_element(face_limit.begin(), face_limit.end()) : t_hi;
-  out.intersecting_pairs = intersecting.load();
-  for (int f = 0; f < nf; ++f)
-    if (defect[f]) out.defect_faces.push_back(f);
-  out.thickness = std::min(upper, kOverlapSafety * out.overlap);
+  std::sort(defect_pairs.begin(), defect_pairs.end());
+  defect_pairs.erase(std::unique(defect_pairs.begin(), defect_pairs.end()), defect_pairs.end());
+  out.intersecting_pairs = static_cast<long>(defect_pairs.size());
+  for (const auto& [a, b] : defect_pairs) out.defect_faces.push_back(a), out.defect_faces.push_back(b);
+  std::sort(out.defect_faces.begin(), out.defect_faces.end());
+  out.defect_faces.erase(std::unique(out.defect_faces.begin(), out.defect_faces.end()), out.defect_faces.end());
+
+  out.face_thickness.assign(nf, 0);
+  out.overlap = kInf;
+  out.thickness = kInf;
+  for (int f = 0; f < nf; ++f) {
+    if (skipped(f)) continue;
+    out.overlap = std::min(out.overlap, face_limit[f]);
+    out.face_thickness[f] = std::min(cap[f], kOverlapSafety * face_limit[f]);
+    out.thickness = std::min(out.thickness, out.face_thickness[f]);
+  }
+  if (out.thickness == kInf) out.thickness = 0;  // every face degenerate or folded
   return out;
 }
 

@@ -171,6 +171,54 @@ TEST_P(SmoothShellMesh, UniquePreimageBruteForce) {
   EXPECT_EQ(violations, 0) << "a second preimage inside the shell: the thickness is too large";
 }
 
+// Per-face thickness: each face's shell is as thick as the mesh allows near it. project inverts
+// lift for |z| up to face_thickness(f), and an independent brute force over all faces finds no
+// second preimage (face g at |z_g| <= face_thickness(g)) of those points: still a bijection.
+TEST_P(SmoothShellMesh, PerFaceThicknessRoundTripsAndStaysABijection) {
+  Case& c = get_case(GetParam());
+  const SmoothShell& s = *c.shell;
+  const int nf = static_cast<int>(c.mesh.faces.size());
+  double t_max = 0, area = 0, thick_area = 0;
+  for (int f = 0; f < nf; ++f) {
+    const double t = s.face_thickness(f);
+    if (t == 0) continue;  // degenerate or folded: left out of the shell
+    EXPECT_GE(t, s.thickness() * (1 - 1e-12)) << "face " << f;
+    t_max = std::max(t_max, t);
+    const auto& tri = c.mesh.faces[f];
+    const double a = 0.5 * (c.mesh.vertices[tri[1]] - c.mesh.vertices[tri[0]])
+                               .cross(c.mesh.vertices[tri[2]] - c.mesh.vertices[tri[0]]).norm();
+    area += a;
+    if (t >= 0.02 * c.diag) thick_area += a;
+  }
+  std::printf("[smooth] %-14s per-face thickness: min %.3g, max %.3g diag; >= 2%% diag on %.1f%% of the area\n",
+              c.name.c_str(), s.thickness() / c.diag, t_max / c.diag, 100 * thick_area / area);
+  std::mt19937 rng(2024);
+  std::uniform_int_distribution<int> face(0, nf - 1);
+  std::uniform_real_distribution<double> frac(-0.99, 0.99);
+  double max_pos = 0;
+  int violations = 0, brute = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const int f = face(rng);
+    if (!c.usable(f) || s.face_thickness(f) == 0) continue;
+    const Vec3 b = random_barycentric(rng);
+    const double z = frac(rng) * s.face_thickness(f);
+    const auto L = s.lift(f, b, z);
+    const auto q = s.project(L.point);
+    max_pos = std::max(max_pos, (s.lift(q.face, q.barycentric, q.z).point - L.point).norm() / c.diag);
+    max_pos = std::max(max_pos, (s.lift(q.face, q.barycentric, 0).point - L.surface_point).norm() / c.diag);
+    if (i % 40 != 0) continue;
+    ++brute;
+    for (const auto& h : brute_preimages(c.mesh, s.vertex_normals(), L.point, t_max)) {
+      if (std::abs(h.z) > s.face_thickness(h.face) * (1 + 1e-9)) continue;  // outside that face's shell
+      const Vec3 x = s.lift(h.face, h.b / h.b.sum(), 0).surface_point;
+      if ((x - L.surface_point).norm() > 1e-7 * c.diag || std::abs(h.z - z) > 1e-7 * c.diag) ++violations;
+    }
+  }
+  EXPECT_LE(max_pos, 1e-10);
+  EXPECT_GT(brute, 20);
+  EXPECT_EQ(violations, 0) << "a second preimage inside the per-face shell";
+}
+
 // Lifting an edge point from the two faces that share the edge gives the same point.
 TEST_P(SmoothShellMesh, ContinuousAcrossEdges) {
   Case& c = get_case(GetParam());
@@ -319,12 +367,14 @@ TEST_P(SmoothShellMesh, ConstantHeightPathIsContinuous) {
   EXPECT_GE(f1000, 0.999 * edge_jump);  // the metric sees a discontinuity when there is one
 }
 
-// Outside the shell (distance to the mesh larger than the thickness): strata::Error
-// naming the thickness and the distance.
+// Outside the shell (distance to the mesh larger than every face's thickness, so that no
+// |z| <= face_thickness can reach it, as |N(b)| <= 1): strata::Error naming the thickness
+// and the distance.
 TEST_P(SmoothShellMesh, OutsideShellThrows) {
   Case& c = get_case(GetParam());
   const SmoothShell& s = *c.shell;
-  const double T = s.thickness();
+  double T = 0;
+  for (int f = 0; f < static_cast<int>(c.mesh.faces.size()); ++f) T = std::max(T, s.face_thickness(f));
   std::mt19937 rng(42);
   std::uniform_int_distribution<int> face(0, static_cast<int>(c.mesh.faces.size()) - 1);
   std::uniform_real_distribution<double> zd(1.5, 6.0);

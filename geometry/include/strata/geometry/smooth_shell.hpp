@@ -30,15 +30,20 @@ class SmoothShell {
   /// x = sum_k b_k (v_k + z n_k); normal = normalised sum_k b_k n_k. Defined for any z,
   /// invertible by project() for |z| <= thickness(). Throws for a bad face or barycentric.
   Lifted lift(int face, const Vec3& barycentric, double z) const;
-  /// The unique (face, b, z) with lift(face, b, z) == p and |z| <= thickness(); on shared
+  /// The unique (face, b, z) with lift(face, b, z) == p and |z| <= face_thickness(face); on shared
   /// edges/vertices the face with the most interior b (then the smallest index).
   /// Throws strata::Error if p is outside the shell (message gives thickness and distance).
   Point project(const Vec3& p) const;
   /// Same result as project(p), found by walking from previous (fast for trajectories).
   Point project_near(const Vec3& p, const Point& previous) const;
 
-  /// Shell half-thickness within which lift/project are mutually inverse (see docs).
+  /// Shell half-thickness within which lift/project are mutually inverse everywhere: the
+  /// smallest face_thickness (see docs).
   double thickness() const;
+  /// Half-thickness of the shell over one face: lift(face, b, z) is inverted by project for
+  /// |z| <= face_thickness(face), as thick as the mesh allows near that face (0 for degenerate
+  /// and folded faces). Throws strata::Error for a bad face.
+  double face_thickness(int face) const;
   /// Unit angle-weighted vertex normals, one per mesh vertex.
   const std::vector<Vec3>& vertex_normals() const;
   /// The two bounds thickness() is built from, before the safety factors (for reports).
