@@ -114,6 +114,7 @@ TEST_P(SweepProject, AnswersExactlyOrRefusesInOneLine) {
   const double tol = 1e-12 * (hi - lo).norm();
   std::size_t row = 0;
   double worst = 0;
+  std::vector<std::vector<std::string>> rows;
   while (std::getline(in, line)) {
     ASSERT_LT(row, points.size()) << file << ": more rows than points";
     std::vector<std::string> f;
@@ -122,6 +123,8 @@ TEST_P(SweepProject, AnswersExactlyOrRefusesInOneLine) {
     while (std::getline(ls, field, ',')) f.push_back(field);
     // getline drops the trailing empty field of a row without chart ("...,face,").
     ASSERT_TRUE(f.size() == 11u || (f.size() == 10u && line.back() == ',')) << file << ": row " << row << ": " << line;
+    f.resize(11);
+    rows.push_back(f);
     const Vec3& p = points[row];
     const double z = std::stod(f[2]);
     const Vec3 c(std::stod(f[3]), std::stod(f[4]), std::stod(f[5]));
@@ -135,6 +138,46 @@ TEST_P(SweepProject, AnswersExactlyOrRefusesInOneLine) {
   std::cout << "sweep: project " << file << " answered " << row << " points (" << mesh.faces.size()
             << " triangles, " << mesh.triangulated_polygons << " polygons triangulated) in " << seconds
             << " s, worst error " << worst / (hi - lo).norm() << " of the diagonal\n";
+
+  // Every foot point on a face of non-zero area has (chart, u, v), and `strata lift` of
+  // (u, v, 0, chart) returns it to 1e-9 of the diagonal (#12: every loadable mesh has charts).
+  std::ostringstream coords;
+  std::vector<Vec3> feet;
+  int without_uv = 0;
+  for (const auto& f : rows) {
+    if (f[0].empty()) {
+      const auto& t = mesh.faces[std::stoi(f[9])];
+      const bool degenerate = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).norm() == 0;
+      if (!degenerate) ++without_uv;
+      continue;
+    }
+    coords << f[0] << ' ' << f[1] << " 0 " << f[10] << '\n';
+    feet.emplace_back(std::stod(f[3]), std::stod(f[4]), std::stod(f[5]));
+  }
+  EXPECT_EQ(without_uv, 0) << file << ": foot points on non-degenerate faces without (u, v)";
+  {
+    std::ofstream out(dir.path / "coords.csv");
+    out << coords.str();
+  }
+  const RunResult l = run_strata_within(60, "lift --object '" + path + "' --coords coords.csv --out lifted.csv", dir.path);
+  ASSERT_EQ(l.status, 0) << file << ": " << l.err;
+  std::ifstream lifted(dir.path / "lifted.csv");
+  std::getline(lifted, line);
+  double worst_lift = 0;
+  for (const Vec3& foot : feet) {
+    ASSERT_TRUE(std::getline(lifted, line)) << file;
+    std::stringstream ls(line);
+    Vec3 x;
+    std::string field;
+    for (int k = 0; k < 3; ++k) {
+      std::getline(ls, field, ',');
+      x[k] = std::stod(field);
+    }
+    worst_lift = std::max(worst_lift, (x - foot).norm());
+  }
+  EXPECT_LE(worst_lift, 1e-9 * (hi - lo).norm()) << file;
+  std::cout << "sweep: lift " << file << " returned " << feet.size() << " foot points, worst "
+            << worst_lift / (hi - lo).norm() << " of the diagonal\n";
 }
 
 INSTANTIATE_TEST_SUITE_P(DataSet, SweepProject, ::testing::ValuesIn(data_set_meshes()),
