@@ -10,16 +10,19 @@
 #include <CGAL/Surface_mesh_parameterization/Barycentric_mapping_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/Circular_border_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/Error_code.h>
+#include <CGAL/Surface_mesh_parameterization/LSCM_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/Mean_value_coordinates_parameterizer_3.h>
 #include <CGAL/Surface_mesh_parameterization/parameterize.h>
 #include <CGAL/boost/graph/Seam_mesh.h>
 
+#include <Eigen/Geometry>
 #include <Eigen/SparseLU>
 #include <functional>
 #include <queue>
 #include <unordered_map>
 
 #include "strata/geometry/error.hpp"
+#include "charts/disk_maps.hpp"
 #include "strata/geometry/mesh_chart.hpp"
 
 namespace strata {
@@ -67,6 +70,7 @@ class Solver : public CGAL::Eigen_solver_traits<SparseLU> {
 using Border = SMP::Circular_border_arc_length_parameterizer_3<SeamMesh>;
 using MeanValue = SMP::Mean_value_coordinates_parameterizer_3<SeamMesh, Border, Solver>;
 using Tutte = SMP::Barycentric_mapping_parameterizer_3<SeamMesh, Border, Solver>;
+using Lscm = SMP::LSCM_parameterizer_3<SeamMesh>;  // free border, two pinned vertices
 
 // Shortest edge path between the two extreme vertices along the longest box axis (Dijkstra).
 // On a closed genus-0 surface cutting along any simple path leaves a disk.
@@ -148,6 +152,46 @@ std::string run(SeamMesh& seam_mesh, SM& sm, const TriangleMesh& mesh, std::vect
 }
 
 }  // namespace
+
+ChartAttempt conformal_disk_chart(const TriangleMesh& disk) {
+  ChartAttempt out;
+  SM sm;
+  for (const Vec3& p : disk.vertices) sm.add_vertex(Kernel::Point_3(p.x(), p.y(), p.z()));
+  for (const auto& f : disk.faces)
+    if (sm.add_face(SM_vd(f[0]), SM_vd(f[1]), SM_vd(f[2])) == SM::null_face()) {
+      out.reason = "not an oriented manifold disk (CGAL could not add a face)";
+      return out;
+    }
+  SeamEdgeMap seam_edges = sm.add_property_map<SM_ed, bool>("e:on_seam", false).first;
+  SeamVertexMap seam_vertices = sm.add_property_map<SM_vd, bool>("v:on_seam", false).first;
+  SeamMesh seam_mesh(sm, seam_edges, seam_vertices);  // no seam: the disk's own border
+  const std::string why = run<Lscm>(seam_mesh, sm, disk, out.corner_uv);
+  if (!why.empty()) {
+    out.corner_uv.clear();
+    out.reason = "LSCM: " + why;
+    return out;
+  }
+  // Scaled uniformly (angles kept) into [0, 1]^2, the longer side spanning it.
+  Eigen::AlignedBox2d box;
+  for (const auto& t : out.corner_uv)
+    for (const Vec2& q : t) box.extend(q);
+  const double span = box.sizes().maxCoeff();
+  if (!(span > 0) || !std::isfinite(span)) {
+    out.corner_uv.clear();
+    out.reason = "LSCM: the map collapsed";
+    return out;
+  }
+  for (auto& t : out.corner_uv)
+    for (Vec2& q : t) q = (q - box.min()) / span;
+  out.domain = ChartDomain{};
+  const ChartCheck c = MeshChart::check(out.corner_uv, out.domain);
+  out.ok = c.ok();
+  if (!out.ok) {
+    out.corner_uv.clear();
+    out.reason = "LSCM: " + c.summary();
+  }
+  return out;
+}
 
 ChartAttempt parameterization_chart(const TriangleMesh& mesh, const MeshReport& report) {
   ChartAttempt out;

@@ -12,6 +12,8 @@
 #include <queue>
 #include <unordered_set>
 
+#include <tbb/enumerable_thread_specific.h>
+
 #include "../internal/edge_sides.hpp"
 
 namespace strata::detail {
@@ -91,10 +93,14 @@ class Grower {
   Grower(const TriangleMesh& mesh, const MeshTables& tables, const AtlasOptions& o)
       : mesh_(mesh), t_(tables), in_chart_(mesh.faces.size(), 0), rejected_(mesh.faces.size(), 0),
         best_(mesh.faces.size(), kInf), vertex_count_(mesh.vertices.size(), 0),
-        cos_cone_(std::cos(o.cone_degrees * std::numbers::pi / 180)), radius_(o.radius * tables.diagonal),
-        core_radius_(o.core_fraction * o.radius * tables.diagonal), free_radius_(0.1 * radius_) {}
+        cos_cone_(std::cos(o.cone_degrees * std::numbers::pi / 180)), full_radius_(o.radius * tables.diagonal),
+        core_fraction_(o.core_fraction) {}
 
-  GrownChart grow(int seed) {
+  // The chart from `seed`, its radius (and core and free radius with it) scaled by `scale`.
+  GrownChart grow(int seed, double scale) {
+    radius_ = scale * full_radius_;
+    core_radius_ = core_fraction_ * radius_;
+    free_radius_ = 0.1 * radius_;
     GrownChart chart;
     chart.seed = seed;
     Vec3 ref = Vec3::Zero();
@@ -203,7 +209,8 @@ class Grower {
   std::unordered_set<std::uint64_t> edges_;
   std::size_t faces_ = 0;
   Vec3 ref_ = Vec3::Zero();
-  double cos_cone_, radius_, core_radius_, free_radius_;
+  double cos_cone_, full_radius_, core_fraction_;
+  double radius_ = 0, core_radius_ = 0, free_radius_ = 0;
 };
 
 // Geodesic estimate (face-centroid paths through manifold neighbours) from each face to the
@@ -238,22 +245,38 @@ class SeedDistance {
 
 }  // namespace
 
-std::vector<GrownChart> grow_charts(const TriangleMesh& mesh, const AtlasOptions& options) {
-  const MeshTables tables(mesh);
-  Grower grower(mesh, tables, options);
+struct ChartGrowth::Impl {
+  const TriangleMesh& mesh;
+  AtlasOptions options;
+  MeshTables tables;
+  tbb::enumerable_thread_specific<Grower> growers;
+  Impl(const TriangleMesh& m, const AtlasOptions& o)
+      : mesh(m), options(o), tables(m), growers([this] { return Grower(mesh, tables, options); }) {}
+};
+
+ChartGrowth::ChartGrowth(const TriangleMesh& mesh, const AtlasOptions& options)
+    : impl_(std::make_unique<Impl>(mesh, options)) {}
+ChartGrowth::~ChartGrowth() = default;
+
+bool ChartGrowth::degenerate(int face) const { return impl_->tables.degenerate(face); }
+
+GrownChart ChartGrowth::grow(int seed, double scale) const { return impl_->growers.local().grow(seed, scale); }
+
+std::vector<GrownChart> ChartGrowth::cover(const std::vector<char>& todo) const {
+  const MeshTables& tables = impl_->tables;
   SeedDistance from_seeds(tables);
-  const int n = static_cast<int>(mesh.faces.size());
+  const int n = static_cast<int>(impl_->mesh.faces.size());
   std::vector<char> covered(n, 0);
-  for (int f = 0; f < n; ++f) covered[f] = tables.degenerate(f);
+  for (int f = 0; f < n; ++f) covered[f] = !todo[f] || tables.degenerate(f);
+  const double core_radius = impl_->options.core_fraction * impl_->options.radius * tables.diagonal;
   std::vector<GrownChart> charts;
   // Farthest-point seeding: the next seed is the uncovered face farthest from every seed so far
   // (a face of a component not reached yet counts as infinitely far; ties: the lowest index), so
   // that cores tile the surface instead of piling up next to each other.
   int seed = static_cast<int>(std::find(covered.begin(), covered.end(), 0) - covered.begin());
   for (seed = seed < n ? seed : -1; seed >= 0;) {
-    GrownChart chart = grower.grow(seed);
+    GrownChart chart = grow(seed, 1.0);
     covered[seed] = 1;
-    const double core_radius = options.core_fraction * options.radius * tables.diagonal;
     for (std::size_t i = 0; i < chart.faces.size(); ++i)
       if (chart.distance[i] <= core_radius) covered[chart.faces[i]] = 1;
     charts.push_back(std::move(chart));

@@ -2,6 +2,7 @@
 // Growing an atlas's charts on a mesh (docs/mesh-charts.md, "Atlas"): which faces each chart
 // holds, before any (u, v) is computed.
 #include <array>
+#include <memory>
 #include <vector>
 
 #include "strata/geometry/mesh.hpp"
@@ -23,8 +24,22 @@ struct GrownChart {
 /// non-manifold or misoriented edge, which no chart crosses).
 std::vector<std::array<int, 3>> manifold_neighbours(const TriangleMesh& mesh);
 
-/// Grows charts until every non-degenerate face lies within some chart's core radius or is a chart's seed.
-/// Deterministic: farthest-point seeding from the first non-degenerate face.
-std::vector<GrownChart> grow_charts(const TriangleMesh& mesh, const AtlasOptions& options);
+/// Grows an atlas's charts on one mesh (which must outlive it).
+class ChartGrowth {
+ public:
+  ChartGrowth(const TriangleMesh& mesh, const AtlasOptions& options);
+  ~ChartGrowth();
+  /// Grows charts until every non-degenerate face f with todo[f] lies within some chart's core
+  /// radius or is a chart's seed. Deterministic: farthest-point seeding from the first such face.
+  std::vector<GrownChart> cover(const std::vector<char>& todo) const;
+  /// The chart from `seed` with its radii scaled by `scale` (thread-safe).
+  GrownChart grow(int seed, double scale) const;
+  /// Zero-area face: in no chart.
+  bool degenerate(int face) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace strata::detail

@@ -12,6 +12,7 @@
 #include <unordered_map>
 
 #include "atlas_grow.hpp"
+#include "disk_maps.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/mesh_io.hpp"
 
@@ -37,12 +38,13 @@ TriangleMesh submesh(const TriangleMesh& mesh, const std::vector<int>& faces) {
   return out;
 }
 
-// The disk parameterisation of one grown chart, or nothing if it fails the bijectivity check.
-std::optional<MeshChart> parameterise(const TriangleMesh& mesh, const detail::GrownChart& grown,
-                                      const std::string& label) {
-  MeshReport disk;  // what grow_charts guarantees: one manifold component without degenerate faces
-  disk.components = 1;
-  const ChartAttempt a = parameterization_chart(submesh(mesh, grown.faces), disk);
+// A parameterised chart and the grown chart it maps.
+struct Built {
+  detail::GrownChart grown;
+  std::optional<MeshChart> chart;
+};
+
+std::optional<MeshChart> as_chart(const ChartAttempt& a, const std::string& label) {
   if (!a.ok) return std::nullopt;
   try {
     return MeshChart(a.corner_uv, a.domain, label);
@@ -50,6 +52,31 @@ std::optional<MeshChart> parameterise(const TriangleMesh& mesh, const detail::Gr
     return std::nullopt;
   }
 }
+
+// Radii tried for a conformal map, as fractions of the chart radius: a smaller chart is flatter
+// and its border simpler, so the free-border map folds less often.
+constexpr double kConformalScales[] = {1.0, 0.6, 0.36};
+
+// The chart grown from `first`'s seed, parameterised: the least-squares conformal map (low
+// angle distortion, free border) of the first of kConformalScales whose map is bijective in
+// double precision; else the fixed-border mean-value map of the full chart (bijective by
+// construction, more distorted near a jagged border).
+Built parameterise(const TriangleMesh& mesh, const detail::ChartGrowth& growth, detail::GrownChart first,
+                   const std::string& label) {
+  for (double scale : kConformalScales) {
+    detail::GrownChart g = scale == 1.0 ? first : growth.grow(first.seed, scale);
+    if (auto chart = as_chart(conformal_disk_chart(submesh(mesh, g.faces)), label))
+      return Built{std::move(g), std::move(chart)};
+  }
+  MeshReport disk;  // what growth guarantees: one manifold component without degenerate faces
+  disk.components = 1;
+  auto chart = as_chart(parameterization_chart(submesh(mesh, first.faces), disk), label);
+  return Built{std::move(first), std::move(chart)};
+}
+
+// Rounds of growth: a smaller conformal chart can leave faces of its first growth in no chart;
+// the next round covers them, until none is left (or rounds run out: reported as uncovered).
+constexpr int kCoverRounds = 4;
 
 }  // namespace
 
@@ -74,32 +101,42 @@ MeshAtlas::MeshAtlas(const TriangleMesh& mesh, const AtlasOptions& options, cons
   require(options.cone_degrees > 0 && options.cone_degrees < 180 && options.radius > 0 &&
               options.core_fraction > 0 && options.core_fraction <= 1,
           label + ": atlas options must have 0 < cone < 180 degrees, radius > 0 and 0 < core fraction <= 1");
-  const std::vector<detail::GrownChart> grown = detail::grow_charts(mesh, options);
-  std::vector<std::optional<MeshChart>> built(grown.size());
-  tbb::parallel_for(std::size_t{0}, grown.size(), [&](std::size_t i) {
-    built[i] = parameterise(mesh, grown[i], label + " chart " + std::to_string(i));
-  });
-
   Impl& m = *impl_;
   const std::size_t nf = mesh.faces.size();
+  const detail::ChartGrowth growth(mesh, options);
   std::vector<std::vector<std::pair<int, int>>> per_face(nf);
   std::vector<double> home_rank(nf, std::numeric_limits<double>::infinity());
   m.home.assign(nf, -1);
-  for (std::size_t i = 0; i < grown.size(); ++i) {
-    if (!built[i]) {
-      ++m.stats.failed_charts;
-      continue;
+  std::vector<char> todo(nf, 1);
+  for (int round = 0; round < kCoverRounds; ++round) {
+    std::vector<detail::GrownChart> grown = growth.cover(todo);
+    if (grown.empty()) break;
+    std::vector<Built> built(grown.size());
+    tbb::parallel_for(std::size_t{0}, grown.size(), [&](std::size_t i) {
+      built[i] = parameterise(mesh, growth, std::move(grown[i]), label + " chart " + std::to_string(m.charts.size() + i));
+    });
+    for (Built& b : built) {
+      if (!b.chart) {
+        ++m.stats.failed_charts;
+        continue;
+      }
+      const int id = static_cast<int>(m.charts.size());
+      m.charts.push_back(std::move(*b.chart));
+      m.faces.push_back(b.grown.faces);
+      for (std::size_t local = 0; local < b.grown.faces.size(); ++local) {
+        const int f = b.grown.faces[local];
+        per_face[f].emplace_back(id, static_cast<int>(local));
+        // Home: a core membership beats any other; then the nearest seed; then the lower id.
+        const double rank = b.grown.distance[local] + (b.grown.core[local] ? 0.0 : 1e300);
+        if (rank < home_rank[f]) home_rank[f] = rank, m.home[f] = id;
+      }
     }
-    const int id = static_cast<int>(m.charts.size());
-    m.charts.push_back(std::move(*built[i]));
-    m.faces.push_back(grown[i].faces);
-    for (std::size_t local = 0; local < grown[i].faces.size(); ++local) {
-      const int f = grown[i].faces[local];
-      per_face[f].emplace_back(id, static_cast<int>(local));
-      // Home: a core membership beats any other; then the nearest seed; then the lower id.
-      const double rank = grown[i].distance[local] + (grown[i].core[local] ? 0.0 : 1e300);
-      if (rank < home_rank[f]) home_rank[f] = rank, m.home[f] = id;
+    bool left = false;
+    for (std::size_t f = 0; f < nf; ++f) {
+      todo[f] = per_face[f].empty() && !growth.degenerate(static_cast<int>(f));
+      left = left || todo[f];
     }
+    if (!left) break;
   }
   m.member_start.assign(nf + 1, 0);
   for (std::size_t f = 0; f < nf; ++f) {

@@ -1,0 +1,14 @@
+#pragma once
+// Disk maps for the atlas's charts (implemented in parameterize.cpp, next to the one-chart
+// disk parameterisation, whose CGAL set-up they share).
+#include "strata/geometry/mesh.hpp"
+#include "strata/geometry/mesh_chart.hpp"
+
+namespace strata {
+
+/// Least-squares conformal map (CGAL LSCM_parameterizer_3, free border) of a topological disk,
+/// scaled uniformly into [0, 1]^2 and checked like every chart; ok == false with the reason if
+/// the double-precision map is not bijective.
+ChartAttempt conformal_disk_chart(const TriangleMesh& disk);
+
+}  // namespace strata
