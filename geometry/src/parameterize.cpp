@@ -184,12 +184,7 @@ ChartAttempt conformal_disk_chart(const TriangleMesh& disk) {
   for (auto& t : out.corner_uv)
     for (Vec2& q : t) q = (q - box.min()) / span;
   out.domain = ChartDomain{};
-  const ChartCheck c = MeshChart::check(out.corner_uv, out.domain);
-  out.ok = c.ok();
-  if (!out.ok) {
-    out.corner_uv.clear();
-    out.reason = "LSCM: " + c.summary();
-  }
+  out.ok = true;  // not checked here: MeshChart's constructor checks it (once)
   return out;
 }
 

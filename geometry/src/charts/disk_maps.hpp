@@ -7,8 +7,8 @@
 namespace strata {
 
 /// Least-squares conformal map (CGAL LSCM_parameterizer_3, free border) of a topological disk,
-/// scaled uniformly into [0, 1]^2 and checked like every chart; ok == false with the reason if
-/// the double-precision map is not bijective.
+/// scaled uniformly into [0, 1]^2. Not checked for bijectivity: constructing a MeshChart from it
+/// does that (once), and throws if the double-precision map folds.
 ChartAttempt conformal_disk_chart(const TriangleMesh& disk);
 
 }  // namespace strata
