@@ -159,9 +159,11 @@ MeshAtlas& MeshAtlas::operator=(MeshAtlas&&) noexcept = default;
 
 int MeshAtlas::size() const { return static_cast<int>(impl_->charts.size()); }
 
+// The messages are built only on failure: uv and locate are on every projection's path.
 const MeshChart& MeshAtlas::chart(int id) const {
-  require(id >= 0 && id < size(), "chart " + std::to_string(id) + " does not exist; the atlas's chart ids are 0 to " +
-                                      std::to_string(size() - 1));
+  if (id < 0 || id >= size())
+    throw Error("chart " + std::to_string(id) + " does not exist; the atlas's chart ids are 0 to " +
+                std::to_string(size() - 1));
   return impl_->charts[id];
 }
 
@@ -180,14 +182,15 @@ std::vector<int> MeshAtlas::charts_of(int face) const {
 }
 
 int MeshAtlas::home_chart(int face) const {
-  require(face >= 0 && face < static_cast<int>(impl_->home.size()), "face " + std::to_string(face) + " does not exist");
+  if (face < 0 || face >= static_cast<int>(impl_->home.size()))
+    throw Error("face " + std::to_string(face) + " does not exist");
   return impl_->home[face];
 }
 
 Vec2 MeshAtlas::uv(int id, int face, const Vec3& barycentric) const {
   const MeshChart& c = chart(id);
   const int local = face >= 0 && face < static_cast<int>(impl_->home.size()) ? impl_->local_face(id, face) : -1;
-  require(local >= 0, "face " + std::to_string(face) + " is not in chart " + std::to_string(id));
+  if (local < 0) throw Error("face " + std::to_string(face) + " is not in chart " + std::to_string(id));
   return c.uv(local, barycentric);
 }
 
@@ -200,8 +203,9 @@ SurfaceCoords MeshAtlas::convert(const SurfaceCoords& coords, int to) const {
   chart(to);  // a bad id is refused before any work
   const AtlasLocation l = locate(coords.chart, coords.u, coords.v);
   const int local = impl_->local_face(to, l.face);
-  require(local >= 0, "the point (" + std::to_string(coords.u) + ", " + std::to_string(coords.v) + ") of chart " +
-                          std::to_string(coords.chart) + " is not in chart " + std::to_string(to));
+  if (local < 0)
+    throw Error("the point (" + std::to_string(coords.u) + ", " + std::to_string(coords.v) + ") of chart " +
+                std::to_string(coords.chart) + " is not in chart " + std::to_string(to));
   const Vec2 uv = impl_->charts[to].uv(local, l.barycentric);
   return SurfaceCoords{uv.x(), uv.y(), coords.z, to};
 }
