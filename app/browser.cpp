@@ -5,29 +5,12 @@
 #include <fstream>
 #include <unistd.h>
 
+#include "external_tool.hpp"
 #include "strata/geometry/error.hpp"
 
 namespace strata::app {
 namespace fs = std::filesystem;
 namespace {
-
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string on_path(const std::string& name) {
-  const char* path = std::getenv("PATH");
-  std::string dirs = path ? path : "/usr/bin:/bin";
-  for (std::size_t a = 0, b; a <= dirs.size(); a = b + 1) {
-    b = dirs.find(':', a);
-    if (b == std::string::npos) b = dirs.size();
-    const fs::path p = fs::path(dirs.substr(a, b - a)) / name;
-    if (::access(p.c_str(), X_OK) == 0) return p.string();
-  }
-  return "";
-}
 
 std::string last_line(const fs::path& log) {
   std::ifstream in(log);
@@ -46,7 +29,7 @@ std::string find_browser() {
     return env;
   }
   for (const char* name : {"chromium-headless-shell", "chromium"})
-    if (std::string p = on_path(name); !p.empty()) return p;
+    if (std::string p = find_on_path(name); !p.empty()) return p;
   throw Error("no headless browser to draw the pictures: install the Debian package chromium-headless-shell "
               "(scripts/setup-debian.sh) or set STRATA_CHROMIUM");
 }
@@ -71,13 +54,13 @@ void screenshot(const fs::path& page, const std::string& hash, const fs::path& p
   fs::remove(png, ec);
   const std::string url = "file://" + fs::absolute(page).string() + (hash.empty() ? "" : "#" + hash);
   // No GPU: SwiftShader's software GL. The virtual-time budget lets the page finish drawing.
-  const std::string cmd = "timeout 120 " + quote(browser) +
+  const std::string cmd = "timeout 120 " + shell_quote(browser) +
       " --headless --no-sandbox --disable-gpu --enable-unsafe-swiftshader --use-angle=swiftshader"
       " --disable-background-networking --disable-component-update --disable-sync --no-first-run"
-      " --hide-scrollbars --user-data-dir=" + quote(profile) +
+      " --hide-scrollbars --user-data-dir=" + shell_quote(profile) +
       " --window-size=" + std::to_string(width) + "," + std::to_string(height) +
-      " --virtual-time-budget=10000 --screenshot=" + quote(fs::absolute(png).string()) + " " + quote(url) +
-      " >" + quote(log.string()) + " 2>&1";
+      " --virtual-time-budget=10000 --screenshot=" + shell_quote(fs::absolute(png).string()) + " " + shell_quote(url) +
+      " >" + shell_quote(log.string()) + " 2>&1";
   const int rc = std::system(cmd.c_str());
   const bool ok = rc == 0 && fs::exists(png, ec) && fs::file_size(png, ec) > 0;
   const std::string why = ok ? "" : last_line(log);

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "output.hpp"
 #include "pictures.hpp"
+#include "states_plot.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/mesh_object.hpp"
 #include "strata/geometry/object.hpp"
@@ -94,7 +95,7 @@ void run_plan(const PlanOptions& o) {
   write("plan.json", [&](std::ostream& out) { write_plan_json(out, plan, &trajectory); });
   write("trajectory.csv", [&](std::ostream& out) { write_trajectory_csv(out, trajectory); });
   const std::optional<ChartDomain> chart = object->has_chart() ? std::optional(object->domain()) : std::nullopt;
-  write_states_plot(trajectory, dir.path().string(), "states.png", 10, chart ? &*chart : nullptr);
+  draw_states_plot(trajectory, dir.path(), chart ? &*chart : nullptr);
   // The hand as planned, so that the run can be drawn (and re-drawn by strata view) later.
   if (std::error_code ec; !std::filesystem::copy_file(hand.source, dir.path() / "hand.json", ec))
     throw Error("cannot copy the hand file " + hand.source + " into " + dir.path().string());

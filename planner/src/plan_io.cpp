@@ -1,10 +1,9 @@
-// plan.json, trajectory.csv and the Fig. 4 plot.
+// plan.json, trajectory.csv and the data and gnuplot script of the Fig. 4 plot.
 #include "strata/planner/plan_io.hpp"
 
 #include <charconv>
 #include <cstdio>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <numbers>
@@ -33,15 +32,6 @@ void put(std::string& line, double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, 17);
   line.append(buf, r.ptr);
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') out += "'\\''";
-    else out += c;
-  }
-  return out + "'";
 }
 
 // A chart coordinate spanning pi or 2 pi is an angle (the analytic surfaces' latitude and
@@ -159,15 +149,10 @@ void write_trajectory_csv(std::ostream& out, const Trajectory& traj) {
   require(static_cast<bool>(out), "could not write trajectory.csv (disk full or stream closed?)");
 }
 
-void write_states_plot(const Trajectory& traj, const std::string& directory, const std::string& png_name,
-                       int stride, const ChartDomain* chart) {
+void write_states_gnuplot(const Trajectory& traj, const std::string& directory, const std::string& png_name,
+                          int stride, const ChartDomain* chart) {
   require(stride >= 1, "plot stride must be >= 1");
   require(!traj.samples.empty(), "cannot plot an empty trajectory");
-  const char* env = std::getenv("STRATA_GNUPLOT");
-  const std::string gnuplot = env && *env ? env : "gnuplot";
-  if (std::system(("command -v " + shell_quote(gnuplot) + " >/dev/null 2>&1").c_str()) != 0)
-    throw Error("gnuplot ('" + gnuplot + "') was not found; it draws states.png: install it "
-                "(Debian: apt-get install gnuplot-nox) or set STRATA_GNUPLOT to its path");
   namespace fs = std::filesystem;
   std::error_code ec;
   require(fs::is_directory(directory, ec), "plot directory '" + directory + "' does not exist");
@@ -227,15 +212,6 @@ void write_states_plot(const Trajectory& traj, const std::string& directory, con
        << "] 'states.dat' using 1:(i - 0.5 + 0.5 * column(10 + i)) with steps lw 2 title sprintf('finger %d', i)\n"
           "unset multiplot\n";
   }
-  const std::string cmd = "cd " + shell_quote(directory) + " && " + shell_quote(gnuplot) + " states.gp 2>gnuplot.log";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0 || !fs::exists(dir / png_name, ec)) {
-    std::string log;
-    std::ifstream in(dir / "gnuplot.log");
-    std::getline(in, log);
-    throw Error("gnuplot failed to make " + (dir / png_name).string() + (log.empty() ? "" : ": " + log));
-  }
-  fs::remove(dir / "gnuplot.log", ec);
 }
 
 }  // namespace strata

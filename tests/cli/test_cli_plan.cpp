@@ -70,6 +70,17 @@ TEST(CliPlan, RealMeshThroughItsSmoothChart) {
   EXPECT_NE(r.out.find("ellipsoid.off"), std::string::npos) << r.out;
 }
 
+TEST(CliPlan, MissingGnuplotIsAClearErrorAndNoRunDirectory) {
+  ScratchDir dir;
+  const RunResult r =
+      run_command("STRATA_GNUPLOT=/nonexistent/gnuplot '" STRATA_EXE "' plan --dt 0.05 --no-pictures --out run", dir.path);
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("gnuplot ('/nonexistent/gnuplot') was not found"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("gnuplot-nox"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.path / "run"));
+}
+
 struct BadPlan {
   std::string name, args, expect;
 };

@@ -1,4 +1,4 @@
-// plan.json, trajectory.csv and states.png.
+// plan.json, trajectory.csv and the data and script of states.png.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -84,27 +84,34 @@ TEST(PlanIo, CsvHeaderRowsAndExactNumbers) {
   EXPECT_EQ(std::strtod(cell.c_str(), nullptr), t.trajectory.samples.back().R(0, 0));
 }
 
-TEST(PlanIo, StatesPlotIsAPng) {
+TEST(PlanIo, StatesPlotDataAndScript) {
+  // The library writes what gnuplot needs; the command line runs gnuplot (tests/cli).
   const auto& t = small_task();
   const auto dir = std::filesystem::path(STRATA_BINARY_DIR) / "planner-plot-test";
+  std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
-  write_states_plot(t.trajectory, dir.string());
-  std::ifstream png(dir / "states.png", std::ios::binary);
-  char sig[8] = {};
-  png.read(sig, 8);
-  EXPECT_EQ(std::string(sig + 1, 3), "PNG");
-  EXPECT_TRUE(std::filesystem::exists(dir / "states.dat"));
-  EXPECT_TRUE(std::filesystem::exists(dir / "states.gp"));
-}
-
-TEST(PlanIo, MissingGnuplotIsAClearError) {
-  const auto& t = small_task();
-  setenv("STRATA_GNUPLOT", "/nonexistent/gnuplot", 1);
-  try {
-    write_states_plot(t.trajectory, STRATA_BINARY_DIR);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("gnuplot"), std::string::npos);
+  write_states_gnuplot(t.trajectory, dir.string(), "fig4.png", 10);
+  std::ifstream dat(dir / "states.dat");
+  std::string line;
+  std::size_t rows = 0;
+  std::getline(dat, line);
+  EXPECT_EQ(line.rfind("# t phi_x", 0), 0u) << line;
+  while (std::getline(dat, line)) {
+    ++rows;
+    std::istringstream cells(line);
+    int columns = 0;
+    for (std::string cell; cells >> cell;) ++columns;
+    EXPECT_EQ(columns, 10 + 4) << line;  // t, phi, p, u_1, v_1, z_1, then 4 contacts
   }
-  unsetenv("STRATA_GNUPLOT");
+  EXPECT_EQ(rows, (t.trajectory.samples.size() - 1) / 10 + 1 + ((t.trajectory.samples.size() - 1) % 10 != 0));
+  const std::string gp = [&] {
+    std::ifstream in(dir / "states.gp");
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }();
+  EXPECT_NE(gp.find("set output 'fig4.png'"), std::string::npos);
+  EXPECT_NE(gp.find("'states.dat'"), std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(dir / "fig4.png"));  // drawing is the caller's
+  EXPECT_THROW(write_states_gnuplot(t.trajectory, (dir / "missing").string()), Error);
 }

@@ -1,5 +1,5 @@
 #pragma once
-// Output files of `strata plan`: plan.json, trajectory.csv and states.png (the paper's Fig. 4).
+// Output files of `strata plan`: plan.json, trajectory.csv and the data of states.png (the paper's Fig. 4).
 #include <iosfwd>
 #include <string>
 
@@ -19,13 +19,13 @@ std::string trajectory_csv_header(int fingers);
 /// trajectory.csv: header, then one row per sample (%.17g).
 void write_trajectory_csv(std::ostream& out, const Trajectory& trajectory);
 
-/// Writes directory/states.dat and directory/states.gp and runs gnuplot on them to make
+/// Writes directory/states.dat and directory/states.gp, the gnuplot script that draws it into
 /// directory/<png_name> (phi_x, phi_y, phi_z, p_x, p_y, p_z, u_1, v_1, z_1 and every finger's
-/// contact state against time). u and v are labelled by `chart`: radians on the analytic
-/// surfaces' angular charts, chart units otherwise (none given: radians).
-/// Throws strata::Error if gnuplot is missing or fails. `stride` thins the samples (>= 1).
-void write_states_plot(const Trajectory& trajectory, const std::string& directory,
-                       const std::string& png_name = "states.png", int stride = 10,
-                       const ChartDomain* chart = nullptr);
+/// contact state against time) when run in that directory; the command line runs gnuplot on it.
+/// u and v are labelled by `chart`: radians on the analytic surfaces' angular charts, chart units
+/// otherwise (none given: radians). `stride` thins the samples (>= 1).
+void write_states_gnuplot(const Trajectory& trajectory, const std::string& directory,
+                          const std::string& png_name = "states.png", int stride = 10,
+                          const ChartDomain* chart = nullptr);
 
 }  // namespace strata
