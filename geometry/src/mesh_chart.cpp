@@ -218,21 +218,32 @@ struct MeshChart::Impl {
   detail::UvBvh bvh;
 };
 
-MeshChart::MeshChart(std::vector<Tri> corner_uv, const ChartDomain& domain, const std::string& label)
-    : impl_(std::make_unique<Impl>()) {
-  require(!corner_uv.empty(), label + ": a (u, v) chart needs at least one face");
-  require(domain.u_max > domain.u_min && domain.v_max > domain.v_min,
-          label + ": chart domain must have u_max > u_min and v_max > v_min");
-  const ChartCheck c = run_check(corner_uv, domain, impl_->bvh);  // the BVH locate() uses afterwards
-  if (!c.ok()) throw Error(label + ": (u, v) chart is not bijective: " + c.summary());
-  impl_->domain = domain;
+MeshChart::MeshChart(std::unique_ptr<Impl> checked) : impl_(std::move(checked)) {}
+
+std::optional<MeshChart> MeshChart::if_bijective(std::vector<Tri> corner_uv, const ChartDomain& domain,
+                                                 ChartCheck& found) {
+  auto impl = std::make_unique<Impl>();
+  found = run_check(corner_uv, domain, impl->bvh);  // the BVH locate() uses afterwards
+  if (!found.ok()) return std::nullopt;
+  impl->domain = domain;
   double total = 0;
   for (const Tri& t : corner_uv) {
     total += signed_area(t);
-    impl_->covered_area += std::abs(signed_area(t));
+    impl->covered_area += std::abs(signed_area(t));
   }
-  impl_->orientation = total >= 0 ? 1 : -1;
-  impl_->uv = std::move(corner_uv);
+  impl->orientation = total >= 0 ? 1 : -1;
+  impl->uv = std::move(corner_uv);
+  return MeshChart(std::move(impl));
+}
+
+MeshChart::MeshChart(std::vector<Tri> corner_uv, const ChartDomain& domain, const std::string& label) {
+  require(!corner_uv.empty(), label + ": a (u, v) chart needs at least one face");
+  require(domain.u_max > domain.u_min && domain.v_max > domain.v_min,
+          label + ": chart domain must have u_max > u_min and v_max > v_min");
+  ChartCheck c;
+  std::optional<MeshChart> chart = if_bijective(std::move(corner_uv), domain, c);
+  if (!chart) throw Error(label + ": (u, v) chart is not bijective: " + c.summary());
+  impl_ = std::move(chart->impl_);
 }
 
 namespace {

@@ -16,11 +16,12 @@ std::string topology_problem(const MeshReport& r) {
   return {};
 }
 
-std::optional<MeshChart> try_build(const ChartAttempt& a, const std::string& label, std::string& why) {
+std::optional<MeshChart> try_build(ChartAttempt a, const std::string& label, std::string& why) {
   if (!a.ok) {
     why = a.reason;
     return std::nullopt;
   }
+  if (a.chart) return std::move(a.chart);  // built and checked by the attempt
   try {
     return MeshChart(a.corner_uv, a.domain, label);
   } catch (const Error& e) {

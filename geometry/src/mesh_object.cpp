@@ -6,8 +6,12 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <exception>
 #include <mutex>
+#include <optional>
 #include <sstream>
+
+#include <tbb/parallel_invoke.h>
 
 #include "internal/edge_sides.hpp"
 #include "strata/geometry/error.hpp"
@@ -61,22 +65,49 @@ Reach closest_reach(const TriangleMesh& mesh, double diagonal) {
   return Reach{convex ? 0.0 : inf, reflex ? 0.0 : inf};
 }
 
+// The projector and the chart need only the validated mesh, and each other not at all: they are
+// built side by side (armadillo, 52k faces: the disk parameterisation's serial sparse solve runs
+// while the projector's tree is built). Their errors are raised in the order of a serial build.
+MeshProjector build_projector_and_chart(TriangleMesh mesh, const MeshObjectOptions& o, const std::string& label,
+                                        ChartChoice& choice) {
+  MeshReport report = validate_mesh(mesh);  // throws for an empty mesh or bad indices
+  std::optional<MeshProjector> projector;
+  std::exception_ptr projector_failed, chart_failed;
+  tbb::parallel_invoke(
+      [&] {
+        try {
+          projector.emplace(mesh, report);
+        } catch (...) {
+          projector_failed = std::current_exception();
+        }
+      },
+      [&] {
+        try {
+          choice = choose_chart(mesh, report, o.chart, label);
+        } catch (...) {
+          chart_failed = std::current_exception();
+        }
+      });
+  if (projector_failed) std::rethrow_exception(projector_failed);
+  if (chart_failed) std::rethrow_exception(chart_failed);
+  return std::move(*projector);
+}
+
 }  // namespace
 
 struct MeshObject::Impl {
   std::string label;
   Vec3 offset = Vec3::Zero();
-  MeshProjector projector;
   ChartChoice choice;
-  Reach closest_reach;
+  MeshProjector projector;
+  // Only reach() needs it (planning, not projecting): computed on first use.
+  mutable Reach closest_reach;
+  mutable std::once_flag reach_once;
   mutable std::once_flag shell_once;
   mutable std::unique_ptr<SmoothShell> shell;
 
   Impl(TriangleMesh mesh, const std::string& name, const MeshObjectOptions& o)
-      : label(name), projector(transformed(std::move(mesh), o, name, offset)) {
-    choice = choose_chart(projector.mesh(), projector.report(), o.chart, label);
-    closest_reach = strata::closest_reach(projector.mesh(), projector.bounds().diagonal());
-  }
+      : label(name), projector(build_projector_and_chart(transformed(std::move(mesh), o, name, offset), o, name, choice)) {}
 
   const MeshChart& chart_or_throw() const {
     if (!choice.chart) throw Error(choice.reason);
@@ -204,7 +235,12 @@ Lifted MeshObject::lift(const SurfaceCoords& coords, ProjectionMode mode) const 
 }
 
 Reach MeshObject::reach(ProjectionMode mode) const {
-  if (mode == ProjectionMode::closest) return impl_->closest_reach;
+  if (mode == ProjectionMode::closest) {
+    std::call_once(impl_->reach_once, [this] {
+      impl_->closest_reach = strata::closest_reach(impl_->projector.mesh(), impl_->projector.bounds().diagonal());
+    });
+    return impl_->closest_reach;
+  }
   const double t = smooth_shell().thickness();
   return Reach{t, t};
 }

@@ -50,10 +50,15 @@ void check_point(const Vec3& p) {
 }  // namespace
 
 MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()) {
+  MeshReport report = validate_mesh(mesh);  // throws for an empty mesh or bad indices
+  *this = MeshProjector(std::move(mesh), std::move(report));
+}
+
+MeshProjector::MeshProjector(TriangleMesh mesh, MeshReport report) : impl_(std::make_unique<Impl>()) {
   auto& m = *impl_;
   static std::atomic<std::uint64_t> next_id{1};
   m.id = next_id++;
-  m.report = validate_mesh(mesh);  // throws for an empty mesh or bad indices
+  m.report = std::move(report);
   m.mesh = std::move(mesh);
   m.rule = m.report.clean() ? SignRule::pseudo_normal : SignRule::winding_number;
   for (const auto& f : m.mesh.faces)

@@ -211,8 +211,9 @@ ChartAttempt parameterization_chart(const TriangleMesh& mesh, const MeshReport& 
   std::string why_mv = run<MeanValue>(seam_mesh, sm, mesh, out.corner_uv);
   ChartDomain domain;  // [0, 1]^2; the circle border is centred at (0.5, 0.5) with radius 0.5
   if (why_mv.empty()) {
-    const ChartCheck c = MeshChart::check(out.corner_uv, domain);
-    if (c.ok()) {
+    ChartCheck c;
+    out.chart = MeshChart::if_bijective(out.corner_uv, domain, c);  // kept, so that it is checked once
+    if (out.chart) {
       out.ok = true;
       out.domain = domain;
       return out;
@@ -221,8 +222,9 @@ ChartAttempt parameterization_chart(const TriangleMesh& mesh, const MeshReport& 
   }
   std::string why_tutte = run<Tutte>(seam_mesh, sm, mesh, out.corner_uv);
   if (why_tutte.empty()) {
-    const ChartCheck c = MeshChart::check(out.corner_uv, domain);
-    if (c.ok()) {
+    ChartCheck c;
+    out.chart = MeshChart::if_bijective(out.corner_uv, domain, c);  // kept, so that it is checked once
+    if (out.chart) {
       out.ok = true;
       out.domain = domain;
       return out;

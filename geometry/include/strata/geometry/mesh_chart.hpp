@@ -74,8 +74,14 @@ class MeshChart {
   /// Checks a set of uv triangles for degenerate, flipped and overlapping triangles (periodic v respected).
   static ChartCheck check(const std::vector<std::array<Vec2, 3>>& corner_uv, const ChartDomain& domain);
 
+  /// The chart if `corner_uv` passes check() (`found` says what the check found either way): a
+  /// caller that must check anyway keeps the chart instead of checking it again in the constructor.
+  static std::optional<MeshChart> if_bijective(std::vector<std::array<Vec2, 3>> corner_uv, const ChartDomain& domain,
+                                               ChartCheck& found);
+
  private:
   struct Impl;
+  explicit MeshChart(std::unique_ptr<Impl> checked);
   std::unique_ptr<Impl> impl_;
 };
 
@@ -86,6 +92,8 @@ struct ChartAttempt {
   ChartDomain domain;
   std::string reason;        ///< why there is no chart of this kind (empty if ok)
   Vec3 centre = Vec3::Zero();///< radial charts: the centre the directions are taken from
+  /// Disk parameterisations: the chart itself, checked while choosing between methods (if ok).
+  std::optional<MeshChart> chart;
 };
 
 /// Volume centroid of a closed mesh (the radial chart's centre).

@@ -31,6 +31,9 @@ class MeshProjector {
  public:
   /// Builds the acceleration structures. Throws strata::Error for an empty mesh.
   explicit MeshProjector(TriangleMesh mesh);
+  /// The same, for a caller that has validated the mesh already: `report` must be validate_mesh(mesh).
+  /// (MeshObject validates first so that it can build the chart while the projector is built.)
+  MeshProjector(TriangleMesh mesh, MeshReport report);
   ~MeshProjector();
   MeshProjector(MeshProjector&&) noexcept;
   MeshProjector& operator=(MeshProjector&&) noexcept;
