@@ -2,10 +2,10 @@
 // in the distance tree (Embree-built hierarchy of oriented boxes, see internal/distance_tree.hpp)
 // and evaluated exactly in double; only the pruning bounds are float, with their rounding error
 // subtracted.
-#include <tbb/parallel_for.h>
-
+#include <atomic>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 
 #include "internal/mesh_projector_impl.hpp"
 
@@ -91,8 +91,10 @@ void MeshProjector::Impl::search(const Vec3& p, double radius, std::vector<detai
 }
 
 void MeshProjector::Impl::build_grid() {
-  // Cells of a box slightly larger than the mesh; each stores the face nearest its centre,
-  // whose distance bounds the search of any query in the cell from above.
+  // Cells of a box slightly larger than the mesh; each holds the face nearest its centre, whose
+  // distance bounds the search of any query in the cell from above. A cell's face is found the
+  // first time a query falls in it: points near the surface touch a small part of the 64^3 cells,
+  // and finding them all up front cost more than 200k queries (armadillo: ~0.5 s of the setup).
   const Vec3 margin = Vec3::Constant(0.05 * diag);
   grid_lo = box.lo - margin;
   const Vec3 ext = (box.hi + margin) - grid_lo;
@@ -103,24 +105,23 @@ void MeshProjector::Impl::build_grid() {
   for (int k = 0; k < 3; ++k) grid_dims[k] = std::max(1, static_cast<int>(std::ceil(ext[k] / cell)));
   grid_cell = Vec3::Constant(cell);
   const int n = grid_dims[0] * grid_dims[1] * grid_dims[2];
-  grid_face.assign(n, 0);
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 64), [&](const tbb::blocked_range<int>& r) {
-    std::vector<detail::Candidate> near;
-    int previous = 0;  // the last cell's answer: a neighbour's nearest face bounds this cell's search tightly
-    for (int i = r.begin(); i != r.end(); ++i) {
-      const int ix = i % grid_dims[0], iy = (i / grid_dims[0]) % grid_dims[1], iz = i / (grid_dims[0] * grid_dims[1]);
-      const Vec3 c = grid_lo + Vec3(ix + 0.5, iy + 0.5, iz + 0.5).cwiseProduct(grid_cell);
-      const auto start = evaluate(c, previous);
-      near.clear();
-      near.push_back(start);
-      search(c, std::sqrt(start.d2), near);
-      int best = near.front().face;
-      double bd = near.front().d2;
-      for (const auto& k : near)
-        if (k.d2 < bd || (k.d2 == bd && k.face < best)) bd = k.d2, best = k.face;  // deterministic whatever the start
-      grid_face[i] = previous = best;
-    }
-  });
+  grid_face = std::make_unique<std::atomic<int>[]>(n);
+  for (int i = 0; i < n; ++i) grid_face[i].store(kUnknownCell, std::memory_order_relaxed);
+}
+
+int MeshProjector::Impl::nearest_to_cell_centre(int i) const {
+  const int ix = i % grid_dims[0], iy = (i / grid_dims[0]) % grid_dims[1], iz = i / (grid_dims[0] * grid_dims[1]);
+  const Vec3 c = grid_lo + Vec3(ix + 0.5, iy + 0.5, iz + 0.5).cwiseProduct(grid_cell);
+  thread_local std::vector<detail::Candidate> near;
+  near.clear();
+  const detail::Candidate start = evaluate(c, 0);  // any face: a finite bound that the search shrinks
+  near.push_back(start);
+  search(c, std::sqrt(start.d2), near);
+  int best = near.front().face;
+  double bd = near.front().d2;
+  for (const auto& k : near)
+    if (k.d2 < bd || (k.d2 == bd && k.face < best)) bd = k.d2, best = k.face;  // deterministic: the same on every thread
+  return best;
 }
 
 int MeshProjector::Impl::grid_guess(const Vec3& p) const {
@@ -129,7 +130,11 @@ int MeshProjector::Impl::grid_guess(const Vec3& p) const {
     const double t = (p[k] - grid_lo[k]) / grid_cell[k];
     idx[k] = t <= 0 ? 0 : t >= grid_dims[k] - 1 ? grid_dims[k] - 1 : static_cast<int>(t);
   }
-  return grid_face[idx[0] + grid_dims[0] * (idx[1] + grid_dims[1] * idx[2])];
+  const int i = idx[0] + grid_dims[0] * (idx[1] + grid_dims[1] * idx[2]);
+  // Two threads may find the same cell at once; both store the same face.
+  int f = grid_face[i].load(std::memory_order_relaxed);
+  if (f == kUnknownCell) grid_face[i].store(f = nearest_to_cell_centre(i), std::memory_order_relaxed);
+  return f;
 }
 
 }  // namespace strata

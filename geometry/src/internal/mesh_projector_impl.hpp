@@ -2,6 +2,7 @@
 // Private state of MeshProjector, shared by the mesh_projector*.cpp files.
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <mutex>
@@ -77,10 +78,11 @@ struct MeshProjector::Impl {
 
   detail::DistanceTree tree;  ///< over internal face indices (leaf ranges index faces / tri); its origin is the box centre
 
-  // Sparse grid of nearest faces for the initial radius.
+  // Grid of nearest faces for the initial radius, filled on first use (grid_guess).
+  static constexpr int kUnknownCell = -1;
   Vec3 grid_lo = Vec3::Zero(), grid_cell = Vec3::Ones();
   std::array<int, 3> grid_dims{1, 1, 1};
-  std::vector<int> grid_face;
+  mutable std::unique_ptr<std::atomic<int>[]> grid_face;  ///< face nearest each cell's centre, or kUnknownCell
 
   std::uint64_t id = 0;  ///< unique per projector (keyed the former per-thread cache of closest_near)
 
@@ -107,6 +109,8 @@ struct MeshProjector::Impl {
   bool inside_by_winding(const Vec3& p, const detail::Candidate& c, const Vec3& pseudo) const;
   /// Nearest face of the grid cell of p (an upper bound for the distance).
   int grid_guess(const Vec3& p) const;
+  /// The face nearest the centre of grid cell i (smallest index among ties).
+  int nearest_to_cell_centre(int i) const;
   /// Exact global closest point given an upper bound (a face evaluated at p).
   MeshPoint query(const Vec3& p, const detail::Candidate& start) const;
   /// Exact minimum over all faces within radius of p, with the tie rule; start must be one of them.
