@@ -7,15 +7,17 @@
 
 #include "commands.hpp"
 #include "output.hpp"
+#include "progress.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/object.hpp"
-#include "strata/geometry/point_io.hpp"
+#include "strata/geometry/point_stream.hpp"
 
 namespace strata::app {
 namespace {
 
 struct GeometryOptions {
   std::string object, input, out = "-", mode = "closest", chart = "auto";
+  std::size_t chunk_lines = StreamOptions{}.chunk_lines;
 };
 
 ProjectionMode parse_mode(const std::string& mode) {
@@ -24,13 +26,34 @@ ProjectionMode parse_mode(const std::string& mode) {
   throw Error("--mode must be 'closest' or 'smooth', not '" + mode + "'");
 }
 
-// Reads the table at `path` ("-": standard input) with read_triples or read_coords.
-template <typename Reader>
-auto read_input(const std::string& path, Reader read) {
-  if (path == "-") return read(std::cin, "<stdin>");
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open " + path + ": " + std::strerror(errno));
-  return read(in, path);
+// The table at `path` ("-": standard input), opened before the object is built so that a
+// missing file is reported at once, not after seconds of mesh setup.
+class InputTable {
+ public:
+  explicit InputTable(const std::string& path) : name_(path == "-" ? "<stdin>" : path) {
+    if (path == "-") return;
+    file_.open(path, std::ios::binary);
+    if (!file_) throw Error("cannot open " + path + ": " + std::strerror(errno));
+  }
+  std::istream& stream() { return file_.is_open() ? file_ : std::cin; }
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+  std::ifstream file_;
+};
+
+// Streams the input table through `answer` (project_table or lift_table) into --out.
+template <typename Answer>
+void stream_table(const GeometryOptions& o, const char* command, Answer answer) {
+  const ProjectionMode mode = parse_mode(o.mode);
+  InputTable input(o.input);
+  const std::unique_ptr<Object> object = make_object(o.object, o.chart);
+  TerminalProgress progress(command);
+  StreamOptions options;
+  options.chunk_lines = o.chunk_lines;
+  options.progress = [&](long long rows) { progress.update(rows); };
+  write_atomically(o.out, [&](std::ostream& out) { answer(*object, mode, input.stream(), input.name(), out, options); });
 }
 
 void add_common(CLI::App& cmd, GeometryOptions& o, const char* input_flag, const char* input_help) {
@@ -42,6 +65,8 @@ void add_common(CLI::App& cmd, GeometryOptions& o, const char* input_flag, const
                  "where a mesh's (u, v) come from: auto | texture | radial | parameterization | none "
                  "(none: closest mode with u, v left empty, no chart to build)")
       ->capture_default_str();
+  // For tests of the streaming (several chunks on a small table); not part of the interface.
+  cmd.add_option("--chunk-lines", o.chunk_lines, "lines read per chunk")->check(CLI::PositiveNumber)->group("");
 }
 
 }  // namespace
@@ -50,34 +75,14 @@ void add_project_command(CLI::App& app) {
   auto o = std::make_shared<GeometryOptions>();
   CLI::App* cmd = app.add_subcommand("project", "project points onto an object: (u, v, z), foot point, normal, face");
   add_common(*cmd, *o, "--points", "points file (x y z per line), - for standard input");
-  cmd->callback([o] {
-    const ProjectionMode mode = parse_mode(o->mode);
-    const std::vector<Vec3> points = read_input(o->input, read_triples);  // all input is checked before any work
-    const std::unique_ptr<Object> object = make_object(o->object, o->chart);
-    const std::vector<Projection> rows = object->project_all(points, mode);
-    write_atomically(o->out, [&](std::ostream& out) { write_projection_csv(out, rows); });
-  });
+  cmd->callback([o] { stream_table(*o, "strata project", project_table); });
 }
 
 void add_lift_command(CLI::App& app) {
   auto o = std::make_shared<GeometryOptions>();
   CLI::App* cmd = app.add_subcommand("lift", "lift (u, v, z) coordinates to points above the surface");
   add_common(*cmd, *o, "--coords", "coordinates file (u v z [chart] per line, chart default 0), - for standard input");
-  cmd->callback([o] {
-    const ProjectionMode mode = parse_mode(o->mode);
-    const std::vector<SurfaceCoords> coords = read_input(o->input, read_coords);
-    const std::unique_ptr<Object> object = make_object(o->object, o->chart);
-    std::vector<Lifted> rows;
-    rows.reserve(coords.size());
-    for (std::size_t i = 0; i < coords.size(); ++i) {
-      try {
-        rows.push_back(object->lift(coords[i], mode));
-      } catch (const Error& e) {
-        throw Error(o->input + ": row " + std::to_string(i + 1) + ": " + e.what());
-      }
-    }
-    write_atomically(o->out, [&](std::ostream& out) { write_lift_csv(out, rows); });
-  });
+  cmd->callback([o] { stream_table(*o, "strata lift", lift_table); });
 }
 
 }  // namespace strata::app
