@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 
+#include "cache_folder.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 #include "progress.hpp"
@@ -48,7 +49,7 @@ template <typename Answer>
 void stream_table(const GeometryOptions& o, const char* command, Answer answer) {
   const ProjectionMode mode = parse_mode(o.mode);
   InputTable input(o.input);
-  const std::unique_ptr<Object> object = make_object(o.object, o.chart);
+  const std::unique_ptr<Object> object = make_object(o.object, o.chart, chart_cache_folder());
   TerminalProgress progress(command);
   StreamOptions options;
   options.chunk_lines = o.chunk_lines;

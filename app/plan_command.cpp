@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "cache_folder.hpp"
 #include "commands.hpp"
 #include "output.hpp"
 #include "pictures.hpp"
@@ -68,7 +69,7 @@ void run_plan(const PlanOptions& o) {
   validate_request(request);
 
   const Hand hand = o.hand.empty() ? default_hand() : load_hand(o.hand);
-  std::unique_ptr<Object> object = make_object(o.object);
+  std::unique_ptr<Object> object = make_object(o.object, "auto", chart_cache_folder());
   // The planner's own check sees the fitted wrapper only ("has no (u, v) chart"); the mesh knows
   // why it has none and what the user can supply instead.
   if (const auto* mesh = dynamic_cast<const MeshObject*>(object.get()); mesh && !mesh->has_chart())

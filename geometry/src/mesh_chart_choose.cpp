@@ -1,4 +1,5 @@
 // Which chart a mesh gets: texture coordinates, else radial, else a disk parameterisation, else none.
+#include "internal/chart_cache.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/mesh_chart.hpp"
 
@@ -30,10 +31,27 @@ std::optional<MeshChart> try_build(ChartAttempt a, const std::string& label, std
   }
 }
 
+// A disk parameterisation from the cache, checked as a computed one is, else computed (and stored).
+ChartAttempt cached_parameterization(const TriangleMesh& mesh, const MeshReport& report, const std::string& folder) {
+  if (std::optional<detail::CornerUv> uv = detail::load_cached_parameterization(folder, mesh)) {
+    ChartAttempt a;
+    ChartCheck found;
+    a.chart = MeshChart::if_bijective(*uv, a.domain, found);  // the default domain, [0, 1]^2, as computed
+    if (a.chart) {
+      a.ok = true;
+      a.corner_uv = std::move(*uv);
+      return a;
+    }
+  }
+  ChartAttempt a = parameterization_chart(mesh, report);
+  if (a.ok) detail::store_cached_parameterization(folder, mesh, a.corner_uv);
+  return a;
+}
+
 }  // namespace
 
 ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, ChartSource request,
-                         const std::string& label) {
+                         const std::string& label, const std::string& cache_folder) {
   ChartChoice out;
   std::string why;
   auto explicit_failure = [&](const char* what) {
@@ -69,7 +87,7 @@ ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, Cha
   }
   std::string why_radial = why;
   if (request == ChartSource::parameterization || request == ChartSource::automatic) {
-    out.chart = try_build(parameterization_chart(mesh, report), label, why);
+    out.chart = try_build(cached_parameterization(mesh, report, cache_folder), label, why);
     if (out.chart) {
       out.source = ChartSource::parameterization;
       return out;

@@ -83,7 +83,7 @@ MeshProjector build_projector_and_chart(TriangleMesh mesh, const MeshObjectOptio
       },
       [&] {
         try {
-          choice = choose_chart(mesh, report, o.chart, label);
+          choice = choose_chart(mesh, report, o.chart, label, o.chart_cache);
         } catch (...) {
           chart_failed = std::current_exception();
         }

@@ -44,9 +44,10 @@ std::vector<double> numbers(const std::string& spec, const std::string& list, st
 
 }  // namespace
 
-std::unique_ptr<Object> make_object(const std::string& spec, const std::string& chart) {
+std::unique_ptr<Object> make_object(const std::string& spec, const std::string& chart, const std::string& chart_cache) {
   MeshObjectOptions mesh_options;
   mesh_options.chart = parse_chart_source(chart);
+  mesh_options.chart_cache = chart_cache;
   const std::size_t colon = spec.find(':');
   const std::string head = spec.substr(0, colon);
   const bool has_args = colon != std::string::npos;

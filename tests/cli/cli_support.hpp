@@ -54,14 +54,15 @@ inline RunResult run_command(const std::string& command_line, const std::filesys
   return r;
 }
 
-/// Runs `strata <args>` in dir (shell syntax allowed in args, e.g. "< file").
+/// Runs `strata <args>` in dir (shell syntax allowed in args, e.g. "< file"). No chart cache
+/// (STRATA_CACHE_DIR=none): every test computes what it checks, and nothing is left in $HOME.
 inline RunResult run_strata(const std::string& args, const std::filesystem::path& dir) {
-  return run_command("'" STRATA_EXE "' " + args, dir);
+  return run_command("STRATA_CACHE_DIR=none '" STRATA_EXE "' " + args, dir);
 }
 
 /// run_strata under `timeout`: a run longer than `seconds` ends with status 124.
 inline RunResult run_strata_within(int seconds, const std::string& args, const std::filesystem::path& dir) {
-  return run_command("timeout " + std::to_string(seconds) + " '" STRATA_EXE "' " + args, dir);
+  return run_command("STRATA_CACHE_DIR=none timeout " + std::to_string(seconds) + " '" STRATA_EXE "' " + args, dir);
 }
 
 inline int count_lines(const std::string& s) {

@@ -68,6 +68,19 @@ TEST(CliStreaming, ABadRowInTheLastChunkLeavesNoOutput) {
   }
 }
 
+TEST(CliStreaming, TheChartCacheGivesTheSameOutput) {
+  ScratchDir dir;
+  write_points(dir.path / "p.csv", 200, 9);
+  const std::string args = "'" STRATA_EXE "' project --object " + kCow + " --points p.csv --out ";
+  RunResult none = run_command("STRATA_CACHE_DIR=none " + args + "none.csv", dir.path);
+  RunResult cold = run_command("STRATA_CACHE_DIR=cache " + args + "cold.csv", dir.path);
+  RunResult warm = run_command("STRATA_CACHE_DIR=cache " + args + "warm.csv", dir.path);
+  ASSERT_EQ(none.status + cold.status + warm.status, 0) << none.err << cold.err << warm.err;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path / "cache"), {}), 1);
+  EXPECT_EQ(slurp(dir.path / "cold.csv"), slurp(dir.path / "none.csv"));
+  EXPECT_EQ(slurp(dir.path / "warm.csv"), slurp(dir.path / "none.csv"));
+}
+
 // Peak resident memory (kB) of a shell command, from the kernel's account of the child.
 long peak_rss_kb(const std::string& command, const std::filesystem::path& dir) {
   const pid_t pid = fork();

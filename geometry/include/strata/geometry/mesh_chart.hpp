@@ -119,7 +119,9 @@ struct ChartChoice {
 /// Builds the chart for `request` (ChartSource::automatic: texture, radial, parameterization, in that order).
 /// An explicit source that cannot be built throws strata::Error with the reason; automatic falls back to
 /// no chart and stores a reason such as "elephant.off: genus 3 mesh has no (u, v) chart; supply ...".
+/// A disk parameterisation is read from `cache_folder` when an earlier run stored this mesh's there
+/// (and stored after it is computed); empty: no cache.
 ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, ChartSource request,
-                         const std::string& label);
+                         const std::string& label, const std::string& cache_folder = "");
 
 }  // namespace strata

@@ -21,6 +21,8 @@ struct MeshObjectOptions {
   ChartSource chart = ChartSource::automatic;  ///< where (u, v) comes from
   bool recenter = false;  ///< first move the centre of the vertex bounding box to the origin
   double scale = 1;       ///< then multiply every coordinate by this (> 0), e.g. to fit the hand
+  /// Folder where disk parameterisations are kept between runs and read back (choose_chart); empty: none.
+  std::string chart_cache;
 };
 
 class MeshObject final : public Object {

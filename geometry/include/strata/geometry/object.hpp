@@ -65,7 +65,9 @@ class Object {
 /// "peanut", or a mesh file path (OFF, OBJ, PLY, STL). Throws strata::Error on a bad SPEC.
 /// `chart` ("auto", "texture", "radial", "parameterization" or "none") is where a mesh's (u, v)
 /// come from (MeshObjectOptions::chart); analytic surfaces have their own and accept only "auto".
-std::unique_ptr<Object> make_object(const std::string& spec, const std::string& chart = "auto");
+/// `chart_cache`: MeshObjectOptions::chart_cache (empty: compute every chart).
+std::unique_ptr<Object> make_object(const std::string& spec, const std::string& chart = "auto",
+                                    const std::string& chart_cache = "");
 
 /// Throws strata::Error unless 0 <= chart < object.chart_count(), naming the object and its charts.
 void check_chart_id(const Object& object, int chart);
