@@ -21,3 +21,9 @@ foreach(src ${bench_sources})
     target_compile_definitions(${name} PRIVATE STRATA_HAVE_KDL=1)
   endif()
 endforeach()
+
+# The baseline of benchmarks/cli_throughput.sh: the raw-Embree command-line tool a user would write
+# instead of `strata project` (not a Google Benchmark; timed as a whole process by the script).
+add_executable(raw_embree_project ${CMAKE_CURRENT_SOURCE_DIR}/cli/raw_embree_project.cpp)
+target_link_libraries(raw_embree_project PRIVATE embree TBB::tbb Eigen3::Eigen)
+target_include_directories(raw_embree_project PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
