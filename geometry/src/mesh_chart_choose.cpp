@@ -1,5 +1,6 @@
 // Which chart a mesh gets: texture coordinates, else radial, else a disk parameterisation, else an
 // atlas of charts, else none.
+#include "internal/chart_cache.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/mesh_atlas.hpp"
 #include "strata/geometry/mesh_chart.hpp"
@@ -8,11 +9,12 @@ namespace strata {
 
 namespace {
 
-std::optional<MeshChart> try_build(const ChartAttempt& a, const std::string& label, std::string& why) {
+std::optional<MeshChart> try_build(ChartAttempt a, const std::string& label, std::string& why) {
   if (!a.ok) {
     why = a.reason;
     return std::nullopt;
   }
+  if (a.chart) return std::move(a.chart);  // built and checked by the attempt
   try {
     return MeshChart(a.corner_uv, a.domain, label);
   } catch (const Error& e) {
@@ -21,10 +23,27 @@ std::optional<MeshChart> try_build(const ChartAttempt& a, const std::string& lab
   }
 }
 
+// A disk parameterisation from the cache, checked as a computed one is, else computed (and stored).
+ChartAttempt cached_parameterization(const TriangleMesh& mesh, const MeshReport& report, const std::string& folder) {
+  if (std::optional<detail::CornerUv> uv = detail::load_cached_parameterization(folder, mesh)) {
+    ChartAttempt a;
+    ChartCheck found;
+    a.chart = MeshChart::if_bijective(*uv, a.domain, found);  // the default domain, [0, 1]^2, as computed
+    if (a.chart) {
+      a.ok = true;
+      a.corner_uv = std::move(*uv);
+      return a;
+    }
+  }
+  ChartAttempt a = parameterization_chart(mesh, report);
+  if (a.ok) detail::store_cached_parameterization(folder, mesh, a.corner_uv);
+  return a;
+}
+
 }  // namespace
 
 ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, ChartSource request,
-                         const std::string& label) {
+                         const std::string& label, const std::string& cache_folder) {
   ChartChoice out;
   std::string why;
   auto explicit_failure = [&](const char* what) {
@@ -58,7 +77,7 @@ ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, Cha
     if (request == ChartSource::radial) explicit_failure("radial");
   }
   if (request == ChartSource::parameterization || request == ChartSource::automatic) {
-    out.chart = try_build(parameterization_chart(mesh, report), label, why);
+    out.chart = try_build(cached_parameterization(mesh, report, cache_folder), label, why);
     if (out.chart) {
       out.source = ChartSource::parameterization;
       return out;

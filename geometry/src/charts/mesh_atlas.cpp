@@ -44,8 +44,9 @@ struct Built {
   std::optional<MeshChart> chart;
 };
 
-std::optional<MeshChart> as_chart(const ChartAttempt& a, const std::string& label) {
+std::optional<MeshChart> as_chart(ChartAttempt a, const std::string& label) {
   if (!a.ok) return std::nullopt;
+  if (a.chart) return std::move(a.chart);  // already built and checked by the attempt
   try {
     return MeshChart(a.corner_uv, a.domain, label);
   } catch (const Error&) {

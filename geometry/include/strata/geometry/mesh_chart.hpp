@@ -77,8 +77,14 @@ class MeshChart {
   /// Checks a set of uv triangles for degenerate, flipped and overlapping triangles (periodic v respected).
   static ChartCheck check(const std::vector<std::array<Vec2, 3>>& corner_uv, const ChartDomain& domain);
 
+  /// The chart if `corner_uv` passes check() (`found` says what the check found either way): a
+  /// caller that must check anyway keeps the chart instead of checking it again in the constructor.
+  static std::optional<MeshChart> if_bijective(std::vector<std::array<Vec2, 3>> corner_uv, const ChartDomain& domain,
+                                               ChartCheck& found);
+
  private:
   struct Impl;
+  explicit MeshChart(std::unique_ptr<Impl> checked);
   std::unique_ptr<Impl> impl_;
 };
 
@@ -89,6 +95,8 @@ struct ChartAttempt {
   ChartDomain domain;
   std::string reason;        ///< why there is no chart of this kind (empty if ok)
   Vec3 centre = Vec3::Zero();///< radial charts: the centre the directions are taken from
+  /// Disk parameterisations: the chart itself, checked while choosing between methods (if ok).
+  std::optional<MeshChart> chart;
 };
 
 /// Volume centroid of a closed mesh (the radial chart's centre).
@@ -115,7 +123,9 @@ struct ChartChoice {
 /// Builds the chart for `request` (ChartSource::automatic: texture, radial, parameterization, atlas, in that order).
 /// An explicit source that cannot be built throws strata::Error with the reason; automatic falls back to
 /// no chart and stores a reason such as "elephant.off: genus 3 mesh has no (u, v) chart; supply ...".
+/// A disk parameterisation is read from `cache_folder` when an earlier run stored this mesh's there
+/// (and stored after it is computed); empty: no cache.
 ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, ChartSource request,
-                         const std::string& label);
+                         const std::string& label, const std::string& cache_folder = "");
 
 }  // namespace strata
