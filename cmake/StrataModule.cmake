@@ -1,5 +1,5 @@
 # strata_add_module(<name> [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
-# One library per module: sources are <name>/src/*.cpp, public headers
+# One library per module: sources are <name>/src/**/*.cpp, public headers
 # <name>/include/strata/<name>/*.hpp. Exported as strata::<name>.
 function(strata_add_module name)
   cmake_parse_arguments(ARG "" "" "PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
@@ -18,6 +18,9 @@ function(strata_add_module name)
   target_include_directories(strata_${name} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  # Private headers are included from the module's src/ root ("internal/edge_sides.hpp"), so
+  # that sources can be grouped in subfolders by concept.
+  target_include_directories(strata_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(strata_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_options(strata_${name} PRIVATE -Wall -Wextra -Wno-unused-parameter)
   install(TARGETS strata_${name} EXPORT strataTargets

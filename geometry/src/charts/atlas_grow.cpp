@@ -14,7 +14,7 @@
 
 #include <tbb/enumerable_thread_specific.h>
 
-#include "../internal/edge_sides.hpp"
+#include "internal/edge_sides.hpp"
 
 namespace strata::detail {
 
