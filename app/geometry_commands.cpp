@@ -9,6 +9,7 @@
 #include "output.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/object.hpp"
+#include "strata/geometry/object_batch.hpp"
 #include "strata/geometry/point_io.hpp"
 
 namespace strata::app {
@@ -17,12 +18,6 @@ namespace {
 struct GeometryOptions {
   std::string object, input, out = "-", mode = "closest", chart = "auto";
 };
-
-ProjectionMode parse_mode(const std::string& mode) {
-  if (mode == "closest") return ProjectionMode::closest;
-  if (mode == "smooth") return ProjectionMode::smooth;
-  throw Error("--mode must be 'closest' or 'smooth', not '" + mode + "'");
-}
 
 // Reads the table at `path` ("-": standard input) with read_triples or read_coords.
 template <typename Reader>
@@ -51,7 +46,7 @@ void add_project_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("project", "project points onto an object: (u, v, z), foot point, normal, face");
   add_common(*cmd, *o, "--points", "points file (x y z per line), - for standard input");
   cmd->callback([o] {
-    const ProjectionMode mode = parse_mode(o->mode);
+    const ProjectionMode mode = parse_projection_mode(o->mode);
     const std::vector<Vec3> points = read_input(o->input, read_triples);  // all input is checked before any work
     const std::unique_ptr<Object> object = make_object(o->object, o->chart);
     const std::vector<Projection> rows = object->project_all(points, mode);
@@ -64,18 +59,10 @@ void add_lift_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("lift", "lift (u, v, z) coordinates to points above the surface");
   add_common(*cmd, *o, "--coords", "coordinates file (u v z [chart] per line, chart default 0), - for standard input");
   cmd->callback([o] {
-    const ProjectionMode mode = parse_mode(o->mode);
+    const ProjectionMode mode = parse_projection_mode(o->mode);
     const std::vector<SurfaceCoords> coords = read_input(o->input, read_coords);
     const std::unique_ptr<Object> object = make_object(o->object, o->chart);
-    std::vector<Lifted> rows;
-    rows.reserve(coords.size());
-    for (std::size_t i = 0; i < coords.size(); ++i) {
-      try {
-        rows.push_back(object->lift(coords[i], mode));
-      } catch (const Error& e) {
-        throw Error(o->input + ": row " + std::to_string(i + 1) + ": " + e.what());
-      }
-    }
+    const std::vector<Lifted> rows = lift_all(*object, coords, mode, o->input);
     write_atomically(o->out, [&](std::ostream& out) { write_lift_csv(out, rows); });
   });
 }

@@ -104,14 +104,16 @@ std::vector<SurfaceCoords> read_coords(std::istream& in, const std::string& sour
   std::vector<SurfaceCoords> rows;
   read_table(in, source, 3, 4, [&](const std::array<double, 4>& x, int fields, const std::string& where) {
     SurfaceCoords c{x[0], x[1], x[2], 0};
-    if (fields == 4) {
-      if (!(x[3] >= 0 && x[3] <= 1e9 && x[3] == std::floor(x[3])))
-        throw Error(where + "chart '" + format_exact(x[3]) + "' is not a chart id (a whole number >= 0)");
-      c.chart = static_cast<int>(x[3]);
-    }
+    if (fields == 4) c.chart = chart_id_from_number(x[3], where);
     rows.push_back(c);
   });
   return rows;
+}
+
+int chart_id_from_number(double value, const std::string& where) {
+  if (!(value >= 0 && value <= 1e9 && value == std::floor(value)))
+    throw Error(where + "chart '" + format_exact(value) + "' is not a chart id (a whole number >= 0)");
+  return static_cast<int>(value);
 }
 
 std::string format_exact(double value) {

@@ -17,6 +17,10 @@ std::vector<Vec3> read_triples(std::istream& in, const std::string& source);
 /// Same rules as read_triples otherwise.
 std::vector<SurfaceCoords> read_coords(std::istream& in, const std::string& source);
 
+/// The chart id a table holds as a number: a whole number in [0, 1e9]; otherwise throws strata::Error
+/// "<where>chart '<value>' is not a chart id (a whole number >= 0)".
+int chart_id_from_number(double value, const std::string& where);
+
 /// CSV header and rows of `strata project`: u,v,z,cx,cy,cz,nx,ny,nz,face,chart (%.17g;
 /// u, v and chart left empty when the projection has no chart).
 void write_projection_csv(std::ostream& out, const std::vector<Projection>& rows);
