@@ -1,0 +1,63 @@
+#pragma once
+// `strata plan` as one library call, shared by the command line and the Python package so that
+// both build the same request, the same (fitted) object and write the same files.
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "strata/geometry/object.hpp"
+#include "strata/kinematics/hand.hpp"
+#include "strata/planner/plan.hpp"
+#include "strata/planner/plan_request.hpp"
+#include "strata/planner/trajectory.hpp"
+
+namespace strata {
+
+/// The options of `strata plan`, typed. Error messages name the command-line option
+/// ("--axis", "--angle", ...), whatever the caller is.
+struct PlanJob {
+  std::string object = "egg";          ///< make_object SPEC
+  std::string hand;                    ///< hand JSON file, "" for default_hand()
+  Vec3 axis = Vec3(1, 1, 1);           ///< rotation axis (palm frame), non-zero
+  double angle_deg = 360;              ///< rotation angle in degrees
+  Vec3 translation = Vec3::Zero();     ///< object translation
+  std::optional<double> height;        ///< lift height h; none: default_lift_height
+  double friction = PlanRequest{}.friction;
+  double dt = PlanRequest{}.dt;
+  double time_limit = PlanRequest{}.time_limit;
+  std::string timing = "quintic";      ///< quintic | cubic
+  std::string fit = "auto";            ///< auto (meshes only) | on | off
+};
+
+/// A checked job: the request, the hand and the object as the planner will see them.
+struct PlanSetup {
+  PlanRequest request;
+  Hand hand;
+  std::unique_ptr<Object> object;  ///< fitted to the egg when the job asks for it
+  std::string object_spec;         ///< the SPEC, a mesh file made absolute (plan.json's object_spec)
+};
+
+/// A planned and realised job.
+struct PlanRun {
+  PlanSetup setup;
+  Plan plan;
+  Trajectory trajectory;
+  double realise_time = 0;  ///< s, wall clock of realise()
+};
+
+/// True for the analytic SPECs (egg, peanut, sphere..., ellipsoid...), false for mesh paths.
+bool is_analytic_spec(const std::string& spec);
+
+/// Checks the job, loads the hand and builds the object; throws strata::Error before any planning.
+PlanSetup prepare_plan(const PlanJob& job);
+
+/// Plans (plan_manipulation) and realises (realise) a prepared job. Throws strata::Error for a
+/// goal the hand cannot reach.
+PlanRun run_plan(PlanSetup setup);
+
+/// Writes the run's plan.json, trajectory.csv, states.png (gnuplot) and hand.json into the existing
+/// directory `dir`, as `strata plan --no-pictures` does. Throws strata::Error if a file cannot be written.
+void write_plan_files(const PlanRun& run, const std::filesystem::path& dir);
+
+}  // namespace strata
