@@ -3,7 +3,7 @@ project(strata VERSION 0.1.0 LANGUAGES CXX)
 
 # strata: finger-relocation planning on a (u, v, z) projection kernel.
 # Module graph (one target each, dependencies point one way):
-#   geometry <- fictitious <- planner ;  kinematics <- planner ;  app -> planner
+#   geometry <- fictitious <- planner ;  kinematics <- planner ;  app -> planner ;  python -> planner
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -28,6 +28,7 @@ find_package(embree 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 include(StrataData)
+include(StrataPython)
 
 add_subdirectory(geometry)
 add_subdirectory(fictitious)
@@ -43,6 +44,9 @@ if(STRATA_BUILD_TESTS)
 endif()
 if(STRATA_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(STRATA_PYTHON)
+  add_subdirectory(python)  # after enable_testing(): registers its pytest files with CTest
 endif()
 
 include(StrataInstall)

@@ -8,10 +8,13 @@ set -euo pipefail
 # libjs-three is inlined into viewer.html; chromium-headless-shell renders that page (software GL)
 # into the snapshots, fig3.png and `strata render`, and runs the viewer's browser test;
 # libpng-dev lets that test read the pictures back.
+# The Python package (python/) is built with pybind11 for Debian's /usr/bin/python3; its tests
+# need NumPy, pytest and Dask (dask.array, dask.distributed).
 packages=(cmake g++ make pkg-config git
   libcgal-dev libcgal-demo libgmp-dev libmpfr-dev libboost-dev libeigen3-dev libembree-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev nlohmann-json3-dev libqhull-dev
-  gnuplot-nox libjs-three chromium-headless-shell libpng-dev)
+  gnuplot-nox libjs-three chromium-headless-shell libpng-dev
+  python3 python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-dask python3-distributed)
 if [ "${STRATA_BENCH_DEPS:-0}" = 1 ]; then
   # libopen3d-dev (0.16) brings libfmt-dev and libeigen3-dev, which its CMake config needs;
   # it links the same system libembree3. Without it the Open3D rows are simply not built.
