@@ -5,6 +5,7 @@ set(STRATA_PYTHON_DIR ${PROJECT_BINARY_DIR}/python CACHE INTERNAL "")
 file(GLOB binding_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(strata_python ${binding_sources})
 target_link_libraries(strata_python PRIVATE strata::planner strata::geometry)
+target_link_options(strata_python PRIVATE -Wl,--exclude-libs,ALL)
 target_compile_options(strata_python PRIVATE -Wall -Wextra -Wno-unused-parameter)
 set_target_properties(strata_python PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${STRATA_PYTHON_DIR}/strata)

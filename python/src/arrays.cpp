@@ -32,11 +32,4 @@ void check_table(const DoubleArray& array, const std::string& name, py::ssize_t 
                   format_exact(data[i]) + "' is not a finite number of magnitude at most 1e18");
 }
 
-std::vector<Vec3> to_points(const DoubleArray& array) {
-  std::vector<Vec3> points(static_cast<std::size_t>(array.shape(0)));
-  const double* data = array.data();
-  for (std::size_t i = 0; i < points.size(); ++i) points[i] = Vec3(data[3 * i], data[3 * i + 1], data[3 * i + 2]);
-  return points;
-}
-
 }  // namespace strata::python

@@ -4,7 +4,6 @@
 #include <pybind11/numpy.h>
 
 #include <string>
-#include <vector>
 
 #include "strata/geometry/types.hpp"
 
@@ -18,8 +17,5 @@ using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecas
 /// Checks that `array` is (n, columns) with columns in [min_columns, max_columns] and every entry finite
 /// with magnitude <= kMaxCoordinate; `name` labels the messages ("points", "coords").
 void check_table(const DoubleArray& array, const std::string& name, py::ssize_t min_columns, py::ssize_t max_columns);
-
-/// The rows of a checked (n, 3) array as points.
-std::vector<Vec3> to_points(const DoubleArray& array);
 
 }  // namespace strata::python

@@ -3,6 +3,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -18,6 +19,14 @@ namespace {
 
 using namespace pybind11::literals;
 
+// project() hands the library blocks of this many points, not the whole array: project_all's
+// temporaries (Projection and MeshPoint vectors, ~200 bytes a point) then stay a few MB that malloc
+// reuses from block to block, instead of fresh pages faulted in on every call (200k points on
+// armadillo: 1.4x the C++ call's CPU time in one piece, 1.02-1.08x in blocks of 65536; smaller
+// blocks lose some of closest_all's Morton-order locality). Every point's result is closest()'s
+// whatever the block (mesh_projector.cpp), so the numbers do not change.
+constexpr std::size_t kProjectBlock = 65536;
+
 py::dict project(const Object& object, const DoubleArray& points, const std::string& mode_name) {
   const ProjectionMode mode = parse_projection_mode(mode_name);
   check_table(points, "points", 3, 3);
@@ -29,17 +38,25 @@ py::dict project(const Object& object, const DoubleArray& points, const std::str
   int *pf = face.mutable_data(), *pc = chart.mutable_data();
   {
     py::gil_scoped_release release;
-    const std::vector<Projection> rows = object.project_all(to_points(points), mode);
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      const Projection& r = rows[i];
-      // Without a chart the command line leaves u, v and chart empty; NaN and -1 are their array forms.
-      pu[i] = r.has_uv ? r.coords.u : nan;
-      pv[i] = r.has_uv ? r.coords.v : nan;
-      pz[i] = r.coords.z;
-      for (int k = 0; k < 3; ++k) pp[3 * i + k] = r.point[k], pn[3 * i + k] = r.normal[k];
-      pf[i] = r.face;
-      pc[i] = r.has_uv ? r.coords.chart : -1;
+    const double* data = points.data();
+    std::vector<Vec3> chunk;
+    for (std::size_t first = 0; first < static_cast<std::size_t>(n); first += kProjectBlock) {
+      const std::size_t count = std::min<std::size_t>(kProjectBlock, n - first);
+      chunk.resize(count);
+      for (std::size_t j = 0; j < count; ++j) chunk[j] = Eigen::Map<const Vec3>(data + 3 * (first + j));
+      const std::vector<Projection> rows = object.project_all(chunk, mode);
+      for (std::size_t j = 0; j < count; ++j) {
+        const Projection& r = rows[j];
+        const std::size_t i = first + j;
+        // Without a chart the command line leaves u, v and chart empty; NaN and -1 are their array forms.
+        pu[i] = r.has_uv ? r.coords.u : nan;
+        pv[i] = r.has_uv ? r.coords.v : nan;
+        pz[i] = r.coords.z;
+        for (int k = 0; k < 3; ++k) pp[3 * i + k] = r.point[k], pn[3 * i + k] = r.normal[k];
+        pf[i] = r.face;
+        pc[i] = r.has_uv ? r.coords.chart : -1;
+      }
     }
   }
   return py::dict("u"_a = u, "v"_a = v, "z"_a = z, "point"_a = point, "normal"_a = normal, "face"_a = face,
