@@ -7,20 +7,21 @@ import numpy as np
 import pytest
 
 
+def environment_path(name, exists, what):
+    path = os.environ.get(name)
+    if not path or not exists(path):
+        pytest.fail(f"{name} must name {what} (run these tests through ctest)")
+    return path
+
+
 @pytest.fixture(scope="session")
 def strata_exe():
-    exe = os.environ.get("STRATA_EXE")
-    if not exe or not os.path.exists(exe):
-        pytest.fail("STRATA_EXE must name the strata executable (run these tests through ctest)")
-    return exe
+    return environment_path("STRATA_EXE", os.path.exists, "the strata executable")
 
 
 @pytest.fixture(scope="session")
 def mesh_dir():
-    d = os.environ.get("STRATA_MESH_DIR")
-    if not d or not os.path.isdir(d):
-        pytest.fail("STRATA_MESH_DIR must name the CGAL mesh directory (run these tests through ctest)")
-    return d
+    return environment_path("STRATA_MESH_DIR", os.path.isdir, "the CGAL mesh directory")
 
 
 def run_cli(exe, *args, cwd=None):

@@ -8,20 +8,22 @@ import strata
 from conftest import assert_bits_equal, read_csv, run_cli, write_table
 
 
-def project_with_cli(exe, spec, points, tmp_path, *options):
-    write_table(tmp_path / "points.csv", points)
-    r = run_cli(exe, "project", "--object", spec, "--points", str(tmp_path / "points.csv"),
-                "--out", str(tmp_path / "projected.csv"), *options)
+def cli_table(exe, command, spec, rows, tmp_path, *options):
+    """`strata project --points` or `strata lift --coords` on `rows`, its CSV as columns."""
+    flag = {"project": "--points", "lift": "--coords"}[command]
+    write_table(tmp_path / "in.csv", rows)
+    r = run_cli(exe, command, "--object", spec, flag, str(tmp_path / "in.csv"), "--out", str(tmp_path / "out.csv"),
+                *options)
     assert r.returncode == 0, r.stderr
-    return read_csv(tmp_path / "projected.csv")
+    return read_csv(tmp_path / "out.csv")
+
+
+def project_with_cli(exe, spec, points, tmp_path, *options):
+    return cli_table(exe, "project", spec, points, tmp_path, *options)
 
 
 def lift_with_cli(exe, spec, coords, tmp_path, *options):
-    write_table(tmp_path / "coords.csv", coords)
-    r = run_cli(exe, "lift", "--object", spec, "--coords", str(tmp_path / "coords.csv"),
-                "--out", str(tmp_path / "lifted.csv"), *options)
-    assert r.returncode == 0, r.stderr
-    return read_csv(tmp_path / "lifted.csv")
+    return cli_table(exe, "lift", spec, coords, tmp_path, *options)
 
 
 def assert_projection_equals_cli(ours, cli):
