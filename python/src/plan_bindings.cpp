@@ -121,7 +121,8 @@ trajectory   dict of NumPy arrays, trajectory.csv's columns (m samples, n finger
 Writes plan.json, trajectory.csv, hand.json and states.png (gnuplot) into `directory`
 (created if needed, files overwritten), byte for byte what `strata plan --no-pictures`
 writes. The pictures (viewer.html, snapshots/, fig3.png) are the command line's: run
-`strata view DIR` on the saved directory to make them. Raises strata.Error if a file cannot be written.
+`strata view DIR` on the saved directory to make them. Raises strata.Error if a file cannot be
+written; unlike the command line, which stages its directory, a failure may leave some files written.
 )doc");
 
   m.def("plan", &plan, "object"_a = defaults.object, "hand"_a = defaults.hand,

@@ -44,13 +44,14 @@ def project(obj_spec, points, mode="closest", chart="auto"):
     Returns a dict of dask arrays with Object.project's keys and dtypes (u, v, z, point, normal,
     face, chart), lazily computed; compute them together (dask.compute(*result.values())) so
     that each chunk is projected once. Values equal Object.project's exactly.
+    The object is built on the workers only (the mesh file need not exist where this is called), so
+    a bad spec raises its strata.Error when the arrays are computed.
     """
     import dask.array as da
 
     points = da.asarray(points, dtype=np.float64)
     if points.ndim != 2 or points.shape[1] != 3:
         raise strata.Error(f"points must be an (n, 3) array, got shape {points.shape}")
-    _object(obj_spec, chart)  # a bad spec fails here, in the caller, not in every worker
     points = points.rechunk({1: 3})
     packed = points.map_blocks(_project_block, obj_spec, chart, mode, dtype=np.float64,
                                chunks=(points.chunks[0], (11,)))

@@ -47,6 +47,13 @@ def test_project_rejects_wrong_shapes():
         strata.dask.project("egg", da.zeros((10, 2), chunks=5))
 
 
+def test_bad_spec_raises_its_error_from_the_workers(client):
+    lazy = strata.dask.project("/nonexistent/mesh.off", da.zeros((10, 3), chunks=5))
+    with pytest.raises(strata.Error) as info:
+        lazy["z"].compute()
+    assert str(info.value) == str(pytest.raises(strata.Error, strata.Object, "/nonexistent/mesh.off").value)
+
+
 def test_objects_are_cached_per_process():
     strata.dask._object.cache_clear()
     strata.dask._project_block(np.zeros((2, 3)), "egg", "auto", "closest")
