@@ -11,6 +11,7 @@
 #include "progress.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/object.hpp"
+#include "strata/geometry/object_batch.hpp"
 #include "strata/geometry/point_stream.hpp"
 
 namespace strata::app {
@@ -20,12 +21,6 @@ struct GeometryOptions {
   std::string object, input, out = "-", mode = "closest", chart = "auto";
   std::size_t chunk_lines = StreamOptions{}.chunk_lines;
 };
-
-ProjectionMode parse_mode(const std::string& mode) {
-  if (mode == "closest") return ProjectionMode::closest;
-  if (mode == "smooth") return ProjectionMode::smooth;
-  throw Error("--mode must be 'closest' or 'smooth', not '" + mode + "'");
-}
 
 // The table at `path` ("-": standard input), opened before the object is built so that a
 // missing file is reported at once, not after seconds of mesh setup.
@@ -47,7 +42,7 @@ class InputTable {
 // Streams the input table through `answer` (project_table or lift_table) into --out.
 template <typename Answer>
 void stream_table(const GeometryOptions& o, const char* command, Answer answer) {
-  const ProjectionMode mode = parse_mode(o.mode);
+  const ProjectionMode mode = parse_projection_mode(o.mode);
   InputTable input(o.input);
   const std::unique_ptr<Object> object = make_object(o.object, o.chart, chart_cache_folder());
   TerminalProgress progress(command);

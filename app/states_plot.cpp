@@ -28,10 +28,9 @@ std::string find_gnuplot() {
 
 }  // namespace
 
-void draw_states_plot(const Trajectory& trajectory, const fs::path& dir, const ChartDomain* chart) {
-  const std::string gnuplot = find_gnuplot();  // before writing anything
+void draw_states_plot(const fs::path& dir) {
+  const std::string gnuplot = find_gnuplot();
   const char* png = "states.png";
-  write_states_gnuplot(trajectory, dir.string(), png, 10, chart);
   const fs::path log = dir / "gnuplot.log";
   const std::string cmd = "cd " + shell_quote(dir.string()) + " && " + shell_quote(gnuplot) + " states.gp 2>gnuplot.log";
   const int rc = std::system(cmd.c_str());

@@ -7,10 +7,10 @@
 
 namespace strata::app {
 
-/// Writes dir/states.dat and dir/states.gp (write_states_gnuplot) and runs gnuplot on them to make
+/// Runs gnuplot on dir/states.gp (written with dir/states.dat by write_plan_files) to make
 /// dir/states.png. gnuplot is $STRATA_GNUPLOT (a path or a name on PATH), else gnuplot on PATH.
 /// Throws strata::Error naming the Debian package when gnuplot is missing, or gnuplot's first
 /// error line when it fails.
-void draw_states_plot(const Trajectory& trajectory, const std::filesystem::path& dir, const ChartDomain* chart);
+void draw_states_plot(const std::filesystem::path& dir);
 
 }  // namespace strata::app

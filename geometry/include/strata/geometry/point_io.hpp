@@ -19,8 +19,12 @@ std::vector<Vec3> read_triples(std::istream& in, const std::string& source);
 /// Same rules as read_triples otherwise.
 std::vector<SurfaceCoords> read_coords(std::istream& in, const std::string& source);
 
+/// The chart id a table holds as a number: a whole number in [0, 1e9]; otherwise throws strata::Error
+/// "<where>chart '<value>' is not a chart id (a whole number >= 0)".
+int chart_id_from_number(double value, const std::string& where);
+
 /// One row of read_coords' table (fields: 3 or 4 numbers in x). Throws strata::Error, message
-/// prefixed by `where`, for a chart column that is not a whole number >= 0.
+/// prefixed by `where`, for a chart column that is not a whole number >= 0 (chart_id_from_number).
 SurfaceCoords coords_of_row(const std::array<double, 4>& x, int fields, const std::string& where);
 
 /// CSV header and rows of `strata project`: u,v,z,cx,cy,cz,nx,ny,nz,face,chart (format_exact;
