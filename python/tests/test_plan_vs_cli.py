@@ -63,8 +63,9 @@ def test_trajectory_arrays_match_cli_csv(runs):
 
 def test_save_writes_the_cli_files(runs):
     _, cli, py = runs
-    assert sorted(p.name for p in py.iterdir()) == sorted(p.name for p in cli.iterdir())
-    for name in ("trajectory.csv", "hand.json"):
+    # The CLI also runs gnuplot on states.gp (states.png); save() writes the data and script only.
+    assert sorted(p.name for p in py.iterdir()) == sorted(p.name for p in cli.iterdir() if p.name != "states.png")
+    for name in ("trajectory.csv", "hand.json", "states.dat", "states.gp"):
         assert (py / name).read_bytes() == (cli / name).read_bytes(), name
     ours, theirs = (without_wall_clock(json.loads((d / "plan.json").read_text())) for d in (py, cli))
     assert ours == theirs

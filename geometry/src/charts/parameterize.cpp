@@ -247,29 +247,21 @@ ChartAttempt parameterization_chart(const TriangleMesh& mesh, const MeshReport& 
       seam_mesh.add_seam(SM_vd(path[i]), SM_vd(path[i + 1]));
   }
 
-  std::string why_mv = run<MeanValue>(seam_mesh, sm, mesh, out.corner_uv);
   ChartDomain domain;  // [0, 1]^2; the circle border is centred at (0.5, 0.5) with radius 0.5
-  if (why_mv.empty()) {
+  // A map's chart if it passes the check (kept, so that it is checked once), else why not.
+  const auto bijective = [&](std::string why) {
+    if (!why.empty()) return why;
     ChartCheck c;
-    out.chart = MeshChart::if_bijective(out.corner_uv, domain, c);  // kept, so that it is checked once
-    if (out.chart) {
-      out.ok = true;
-      out.domain = domain;
-      return out;
-    }
-    why_mv = c.summary();
-  }
-  std::string why_tutte = run<Tutte>(seam_mesh, sm, mesh, out.corner_uv);
-  if (why_tutte.empty()) {
-    ChartCheck c;
-    out.chart = MeshChart::if_bijective(out.corner_uv, domain, c);  // kept, so that it is checked once
-    if (out.chart) {
-      out.ok = true;
-      out.domain = domain;
-      return out;
-    }
-    why_tutte = c.summary();
-  }
+    out.chart = MeshChart::if_bijective(out.corner_uv, domain, c);
+    if (!out.chart) return c.summary();
+    out.ok = true;
+    out.domain = domain;
+    return std::string();
+  };
+  const std::string why_mv = bijective(run<MeanValue>(seam_mesh, sm, mesh, out.corner_uv));
+  if (out.ok) return out;
+  const std::string why_tutte = bijective(run<Tutte>(seam_mesh, sm, mesh, out.corner_uv));
+  if (out.ok) return out;
   out.corner_uv.clear();
   out.reason = "disk parameterisation failed in double precision (mean-value: " + why_mv +
                "; Tutte: " + why_tutte + ")";
