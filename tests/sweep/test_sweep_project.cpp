@@ -77,15 +77,19 @@ struct LiftCheck {
   double worst = 0;  // largest |lift(u, v, 0, chart) - foot point|
 };
 
-// strata project with --chart CHART on points.csv in dir, then strata lift of every foot point's
-// (u, v, 0, chart): how far the lifted points are from the foot points.
+// strata lift with --chart CHART of every foot point's (u, v, 0, chart) in the `strata project`
+// table `projected` (in dir, made with the same chart): how far the lifted points are from the feet.
+// `projected` empty: strata project is run first on points.csv.
 LiftCheck lift_round_trip(const std::string& path, const std::string& chart, const TriangleMesh& mesh,
-                          const std::filesystem::path& dir) {
+                          const std::filesystem::path& dir, std::string projected = "") {
   LiftCheck out;
   const std::string object = " --object '" + path + "' --chart " + chart;
-  const RunResult p = run_strata_within(60, "project" + object + " --points points.csv --out proj.csv", dir);
-  EXPECT_EQ(p.status, 0) << path << ": " << p.err;
-  std::ifstream in(dir / "proj.csv");
+  if (projected.empty()) {
+    projected = "proj.csv";
+    const RunResult p = run_strata_within(60, "project" + object + " --points points.csv --out " + projected, dir);
+    EXPECT_EQ(p.status, 0) << path << ": " << p.err;
+  }
+  std::ifstream in(dir / projected);
   std::string line;
   std::getline(in, line);
   std::ostringstream coords;
@@ -200,7 +204,7 @@ TEST_P(SweepProject, AnswersExactlyOrRefusesInOneLine) {
   // A one-chart disk map that squeezes part of the mesh into tiny uv triangles cannot: there the
   // same must hold with --chart atlas, and the disk map's own error is reported (and bounded).
   const double diag = (hi - lo).norm();
-  const LiftCheck automatic = lift_round_trip(path, "auto", mesh, dir.path);
+  const LiftCheck automatic = lift_round_trip(path, "auto", mesh, dir.path, "out.csv");  // the table checked above
   EXPECT_EQ(automatic.without_uv, 0) << file << ": foot points on non-degenerate faces without (u, v)";
   if (automatic.worst > 1e-9 * diag) {
     const LiftCheck atlas = lift_round_trip(path, "atlas", mesh, dir.path);
