@@ -250,7 +250,7 @@ Lifted MeshObject::lift(const SurfaceCoords& coords, ProjectionMode mode) const 
   check_chart_id(*this, coords.chart);
   const SurfaceCoords c = normalize_coords(impl_->chart_of(coords.chart).domain(), coords);
   const ChartLocation loc = impl_->locate(c);
-  if (mode == ProjectionMode::smooth) return smooth_shell().lift(loc.face, loc.barycentric, c.z);
+  if (mode == ProjectionMode::smooth) return smooth_shell().lift_far(loc.face, loc.barycentric, c.z);
   const TriangleMesh& mesh = impl_->projector.mesh();
   const auto& f = mesh.faces[loc.face];
   const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &d = mesh.vertices[f[2]];

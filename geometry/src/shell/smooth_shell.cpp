@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <sstream>
 
 #include "smooth_shell_detail.hpp"
@@ -39,6 +40,8 @@ struct SmoothShell::Impl {
   smooth_detail::BoxBvh bvh;           // prism boxes at |z| <= each face's thickness (padded)
   double diagonal = 0;
   std::vector<int> folded;            // faces left out of the shell (see docs)
+  std::once_flag far_once;            // the far field is built on the first lift above the shell
+  smooth_detail::FarField far;
 
   // Deterministic preference among valid hits: most interior, then smallest face.
   static bool better(const FaceHit& a, int fa, const FaceHit& b, int fb) {
@@ -197,6 +200,37 @@ Lifted SmoothShell::lift(int face, const Vec3& barycentric, double z) const {
   out.normal = n / len;
   out.face = face;
   return out;
+}
+
+Lifted SmoothShell::lift_far(int face, const Vec3& barycentric, double z) const {
+  Lifted out = lift(face, barycentric, 0.0);  // checks the arguments; the surface point and normal
+  const Impl& m = *impl_;
+  const auto& t = m.mesh.faces[face];
+  double start = 0;
+  for (int k = 0; k < 3; ++k) start += barycentric[k] * far_start(t[k]);
+  if (std::abs(z) <= start) return lift(face, barycentric, z);
+  // Above the shell: from its top (or bottom) on along the smoothed normal field, so that the
+  // height stays close to the distance from the surface where vertex normals diverge or shrink.
+  const double s = z > 0 ? start : -start;
+  Vec3 n = Vec3::Zero();
+  for (int k = 0; k < 3; ++k) n += barycentric[k] * m.far.normals[static_cast<std::size_t>(t[k])];
+  const double len = n.norm();
+  const Vec3 dir = len > 0 ? Vec3(n / len) : out.normal;
+  out.point = lift(face, barycentric, s).point + (z - s) * dir;
+  return out;
+}
+
+double SmoothShell::far_start(int vertex) const {
+  Impl& m = *impl_;
+  std::call_once(m.far_once, [&m] {
+    m.far = smooth_detail::compute_far_field(m.mesh, m.normals, m.limits.face_thickness, m.diagonal);
+  });
+  return m.far.start.at(static_cast<std::size_t>(vertex));
+}
+
+const std::vector<Vec3>& SmoothShell::far_normals() const {
+  far_start(0);
+  return impl_->far.normals;
 }
 
 void SmoothShell::Impl::outside(const Vec3& p) const {

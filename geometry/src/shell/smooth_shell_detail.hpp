@@ -93,3 +93,27 @@ Box3 prism_box(const FaceFrame& f, double t);
 std::array<Vec3, 6> prism_points(const FaceFrame& f, double t);
 
 }  // namespace strata::smooth_detail
+
+namespace strata::smooth_detail {
+
+/// What the smooth lift uses above the shell (docs/smooth-shell.md, "Above the shell"):
+/// per vertex, the shell height where the far lift starts and a normal smoothed over a
+/// geodesic disk.
+struct FarField {
+  std::vector<double> start;       // tau_k: min face_thickness of the vertex's invertible faces
+  std::vector<Vec3> normals;       // unit smoothed normals (zero for unused vertices)
+  double radius = 0;               // geodesic smoothing radius used
+};
+
+/// Geodesic radius of the normal smoothing, as a fraction of the bounding-box diagonal.
+constexpr double kFarSmoothingRadius = 0.05;
+/// Most vertices one smoothing disk visits (dense meshes: the disk is then smaller than the radius).
+constexpr int kFarMaxVertices = 4096;
+
+/// tau_k and the smoothed normals: each vertex's normal is the average of the unit vertex normals
+/// within geodesic (edge-path) distance kFarSmoothingRadius * diagonal, weighted by vertex area
+/// times (1 - (d / radius)^2)^2.
+FarField compute_far_field(const TriangleMesh& mesh, const std::vector<Vec3>& normals,
+                           const std::vector<double>& face_thickness, double diagonal);
+
+}  // namespace strata::smooth_detail

@@ -30,6 +30,18 @@ class SmoothShell {
   /// x = sum_k b_k (v_k + z n_k); normal = normalised sum_k b_k n_k. Defined for any z,
   /// invertible by project() for |z| <= thickness(). Throws for a bad face or barycentric.
   Lifted lift(int face, const Vec3& barycentric, double z) const;
+  /// The lift at any height (docs/smooth-shell.md, "Above the shell"): lift(face, b, z) for
+  /// |z| <= tau(b) = sum_k b_k far_start(v_k), which is >= thickness() and <= face_thickness(face);
+  /// beyond, lift(face, b, +-tau) + (z -+ tau) N(b), N the normalised interpolation of
+  /// far_normals(). Continuous in (face, b, z), across edges too; not invertible above tau.
+  /// The normal returned is lift's (the surface's smooth normal). Same argument checks as lift.
+  Lifted lift_far(int face, const Vec3& barycentric, double z) const;
+  /// tau_k: the smallest face_thickness of the invertible faces around vertex k (the global
+  /// thickness() if it has none). Built on first use, like far_normals().
+  double far_start(int vertex) const;
+  /// Unit vertex normals averaged over a geodesic disk of 5 % of the bounding-box diagonal
+  /// (at most 4096 vertices), weighted by vertex area times (1 - (d/r)^2)^2.
+  const std::vector<Vec3>& far_normals() const;
   /// The unique (face, b, z) with lift(face, b, z) == p and |z| <= face_thickness(face); on shared
   /// edges/vertices the face with the most interior b (then the smallest index).
   /// Throws strata::Error if p is outside the shell (message gives thickness and distance).
