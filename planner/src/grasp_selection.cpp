@@ -26,6 +26,8 @@ constexpr double kMaxTipGap = 2 * kLengthResolution;  // and at most half the li
 constexpr int kMaxTipSplits = 12;
 // Relocation staircase (surface-spread candidates): one waypoint every this much in space.
 constexpr double kChordStep = 2 * kLengthResolution;
+// Heights a relocation path is tried at, in units of the requested lift height.
+constexpr double kLiftHeightFactors[] = {1.0, 1.6};
 // The stretch of a leg (duration floor) is measured on chords at most this long (halving at most
 // kMaxStretchSplits times): high above a mesh the lifted surface bends at every edge, and longer
 // chords missed a third of the stretch (cow.off at h = 0.2: tips at 5.4 for a cap of 4).
@@ -245,18 +247,21 @@ double lift_to_height(const PlannerContext& ctx, int finger, const Vec2& from) {
   return z;
 }
 
-RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
-                                     const SurfaceSample& from_sample, const SurfaceSample& to_sample,
-                                     const std::vector<JointVec>* others) {
+namespace {
+
+// The relocation path of check_relocation_path with the fingertip lifted to h.
+RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
+                              const SurfaceSample& from_sample, const SurfaceSample& to_sample,
+                              const std::vector<JointVec>* others, double h) {
   const Vec2 from = from_sample.uv, to_in = to_sample.uv;
   const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(finger)];
   // A free finger carries no load: its path only needs half the margin (but stays inside the limits).
   const double margin = 0.5 * ctx.request.joint_margin;
-  const double h = lift_to_height(ctx, finger, from);
   const FreeBall &from_ball = from_sample.ball, &to_ball = to_sample.ball;
-  // On the legs a fingertip sample covers the way from the previous one, which must then be
-  // shorter than the tip's clearance h/2 (ClearanceRule::tip_shift).
-  const double max_gap = std::min(kMaxTipGap, 0.5 * ctx.request.lift_height);
+  // On the legs a fingertip sample covers the way from the previous one (ClearanceRule: the
+  // tip must be at h/2 plus that way): samples at most h/4 apart leave a tip at height h a
+  // slack of h/4 (at h/2 apart, tips at 0.96 h failed: bunny00, fandisk).
+  const double max_gap = std::min(kMaxTipGap, 0.25 * ctx.request.lift_height);
   Vec2 to = to_in;
   if (ctx.domain.v_periodic) {  // go the shortest way round in v
     const double period = ctx.domain.v_max - ctx.domain.v_min;
@@ -373,6 +378,23 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
   }
   if (!corners.empty()) try_path(corners);
   return best;
+}
+
+}  // namespace
+
+RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
+                                     const SurfaceSample& from_sample, const SurfaceSample& to_sample,
+                                     const std::vector<JointVec>* others) {
+  // The requested height first; if no path clears the object there, a higher one: over a
+  // recess or between protrusions the fingertip at height h comes closer than h/2 to the object,
+  // higher up the smoothed lift keeps more of its height (docs/planner.md, "Relocation").
+  const double h = lift_to_height(ctx, finger, from_sample.uv);
+  RelocationPath path;
+  for (const double factor : kLiftHeightFactors) {
+    path = path_at_height(ctx, finger, pose, q_start, from_sample, to_sample, others, factor * h);
+    if (path.ok) break;
+  }
+  return path;
 }
 
 GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& poses, bool thorough) {

@@ -128,8 +128,9 @@ std::string stuck_message(const PlannerContext& ctx, const PlanBuilder& b, const
   m << "goal not reachable: after " << (1 - remaining) * 100 << "% of the motion";
   const std::string verdict = relocation_verdict(ctx.hand);
   if (!verdict.empty()) return m.str() + " the fingers cannot follow any further, and " + verdict;
-  const Eigen::AngleAxisd turned(b.R);
-  m << " (object turned " << turned.angle() * 180 / 3.14159265358979323846 << " deg";
+  // The steps all turn about the goal's axis: the angle turned so far is the done fraction of
+  // the goal's (the rotation matrix alone would say 88 deg after 272).
+  m << " (object turned " << (1 - remaining) * r.angle * 180 / 3.14159265358979323846 << " deg";
   if (b.x.head<3>().norm() > 0) m << ", moved " << b.x.head<3>().norm();
   m << ")";
   if (!chk.failing.empty()) {
