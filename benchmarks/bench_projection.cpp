@@ -1,15 +1,18 @@
 // Closest-point projection on real meshes, side by side in one run with the tools a user
 // would pick instead: CGAL's AABB tree, raw Embree rtcPointQuery (textbook callback) and
-// Open3D's RaycastingScene. Same seeded points for every method. Before timing, an accuracy
+// Open3D's RaycastingScene, and FCPW's MBVH (issue #15; built only with -DSTRATA_FCPW_DIR, see
+// benchmarks/fetch-fcpw.sh). Same seeded points for every method. Before timing, an accuracy
 // table (max distance error against brute force in double) is printed; after timing, the
 // figures are summarised as markdown tables with ratios (--strata_markdown=FILE writes them).
 //
 // Extra flags (all optional, removed before Google Benchmark sees the command line):
 //   --strata_meshes=cow,armadillo,armadillo-loop1,armadillo-loop2   meshes to use
 //   --strata_markdown=FILE                                          write the summary tables
+//   --strata_build_reps=N            index builds timed N times per mesh, interleaved (default 3)
 #include <benchmark/benchmark.h>
 #include <time.h>
 #include <unistd.h>
+#include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -35,6 +38,9 @@
 #include "support/raw_embree.hpp"
 #ifdef STRATA_HAVE_OPEN3D
 #include "support/open3d_scene.hpp"
+#endif
+#ifdef STRATA_HAVE_FCPW
+#include "support/fcpw_scene.hpp"
 #endif
 
 namespace sb = strata::bench;
@@ -68,6 +74,9 @@ struct Fixture {
   std::unique_ptr<sb::RawEmbree> embree_hq;  // same, RTC_BUILD_QUALITY_HIGH (as strata builds its BVH)
 #ifdef STRATA_HAVE_OPEN3D
   std::unique_ptr<sb::Open3dScene> open3d;
+#endif
+#ifdef STRATA_HAVE_FCPW
+  std::unique_ptr<sb::FcpwScene> fcpw;
 #endif
   sb::Points near, far;
   std::vector<sb::Points> trajectories;
@@ -128,6 +137,11 @@ std::unique_ptr<Fixture> make_fixture(const std::string& name, unsigned seed) {
   const strata::ChartChoice chart =
       strata::choose_chart(fx->mesh, fx->strata->report(), strata::ChartSource::automatic, name);
   bt << ", strata chart (" << strata::chart_source_name(chart.source) << ") " << seconds_since(t0) << " s";
+#ifdef STRATA_HAVE_FCPW
+  t0 = std::chrono::steady_clock::now();
+  fx->fcpw = sb::make_fcpw(fx->mesh);
+  bt << ", FCPW " << seconds_since(t0) << " s";
+#endif
   fx->build_times = bt.str();
   fx->near = sb::near_points(fx->mesh, kColdPoints, seed);
   fx->far = sb::far_points(fx->mesh, kColdPoints, seed + 1);
@@ -153,6 +167,9 @@ std::unique_ptr<Fixture> make_fixture(const std::string& name, unsigned seed) {
 
 std::vector<std::unique_ptr<Fixture>> g_fixtures;
 int g_threads = 1;
+#ifdef STRATA_HAVE_FCPW
+const char* const kFcpw = "FCPW findClosestPoint";
+#endif
 
 // ---- accuracy (setup, not a benchmark row) -------------------------------------------
 
@@ -207,6 +224,14 @@ std::string accuracy_table() {
     record("raw Embree rtcPointQuery (float)", c, ref, sample);
 #ifdef STRATA_HAVE_OPEN3D
     record("Open3D ComputeClosestPoints (float)", fx->open3d->closest(sample), ref, sample);
+#endif
+#ifdef STRATA_HAVE_FCPW
+    c.clear();
+    for (const auto& p : sample) {
+      const auto h = fx->fcpw->closest(p.x(), p.y(), p.z());
+      c.push_back(Eigen::Vector3f(h.point[0], h.point[1], h.point[2]).cast<double>());
+    }
+    record("FCPW findClosestPoint (float)", c, ref, sample);
 #endif
   }
   std::ostringstream out;
@@ -336,6 +361,12 @@ void register_all() {
         per_point(st, pts, [&](const Eigen::Vector3d& p) { benchmark::DoNotOptimize(fx.embree_hq->closest(p)); });
       });
       g_meta[query + "/" + fx.name + "/raw Embree rtcPointQuery, BUILD_QUALITY_HIGH"].threads = 1;
+#ifdef STRATA_HAVE_FCPW
+      add(fx, query, kFcpw, false, [&fx, &pts](benchmark::State& st) {
+        per_point(st, pts, [&](const Eigen::Vector3d& p) { benchmark::DoNotOptimize(fx.fcpw->closest(p.x(), p.y(), p.z())); });
+      });
+      g_meta[query + "/" + fx.name + "/" + kFcpw].threads = 1;
+#endif
 #ifdef STRATA_HAVE_OPEN3D
       for (int nthreads : {1, 0}) {
         const std::string method = nthreads == 1 ? "Open3D ComputeClosestPoints (batch, nthreads=1)"
@@ -438,11 +469,84 @@ std::string summary(const SummaryReporter& rep) {
             return numfmt("%.2f", (wall ? ref.wall.med : ref.cpu.med) / x.med);
           };
           out << ' ' << numfmt("%.3g", x.med) << " [" << numfmt("%.3g", x.lo) << "–" << numfmt("%.3g", x.hi) << "] ×"
-              << ratio("raw Embree rtcPointQuery") << "E ×" << ratio("CGAL AABB_tree closest_point") << "C |";
+              << ratio("raw Embree rtcPointQuery") << "E ×" << ratio("CGAL AABB_tree closest_point") << "C";
+#ifdef STRATA_HAVE_FCPW
+          out << " ×" << ratio(kFcpw) << "F";
+#endif
+          out << " |";
         }
         out << '\n';
       }
     }
+  }
+  return out.str();
+}
+
+// ---- index build (setup, not a benchmark row) ------------------------------------------
+
+/// What `closest` needs, built `reps` times per mesh, the methods interleaved, first on one
+/// thread (tbb::global_control) and then on all cores: strata's validate_mesh (the MeshReport that
+/// picks the sign rule; CGAL's self-intersection test included), MeshProjector(mesh, report) (the
+/// distance tree, the sign data, the start grid, the side labels), and their sum; FCPW's scene
+/// build, alone and with computeObjectNormals (what its recordNormal needs). Seconds, median
+/// [min–max]; ratios strata / FCPW of the medians.
+std::string build_table(int reps) {
+  struct Times {
+    std::vector<double> one, wall, cpu;  // one thread (wall), all cores (wall, process CPU)
+  };
+  std::ostringstream out;
+  out << "| mesh | what | one thread: s | all cores: wall s | all cores: CPU s |\n|---|---|---|---|---|\n";
+  for (const auto& fx : g_fixtures) {
+    std::map<std::string, Times> t;
+    std::vector<std::string> order;
+    auto timed = [&](const std::string& what, int mode, auto&& build) {
+      if (!t.count(what)) order.push_back(what);
+      const double c0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
+      const auto t0 = std::chrono::steady_clock::now();
+      build();
+      const double w = seconds_since(t0), c = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID) - c0;
+      Times& x = t[what];
+      if (mode == 1) x.one.push_back(w);
+      else x.wall.push_back(w), x.cpu.push_back(c);
+      return std::pair{w, c};
+    };
+    for (int mode : {1, 0}) {
+      std::unique_ptr<tbb::global_control> gc;
+      if (mode == 1) gc = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, 1);
+      for (int r = 0; r < reps; ++r) {
+        strata::MeshReport report;
+        const auto v = timed("strata validate_mesh", mode, [&] { report = strata::validate_mesh(fx->mesh); });
+        const auto p = timed("strata MeshProjector(mesh, report)", mode,
+                             [&] { benchmark::DoNotOptimize(MeshProjector(fx->mesh, report)); });
+        const std::string total = "strata total (validate + projector)";
+        if (!t.count(total)) order.push_back(total);
+        if (mode == 1) t[total].one.push_back(v.first + p.first);
+        else t[total].wall.push_back(v.first + p.first), t[total].cpu.push_back(v.second + p.second);
+#ifdef STRATA_HAVE_FCPW
+        timed("FCPW build", mode, [&] { benchmark::DoNotOptimize(sb::make_fcpw(fx->mesh)); });
+        timed("FCPW build + computeObjectNormals", mode, [&] { benchmark::DoNotOptimize(sb::make_fcpw(fx->mesh, true)); });
+#endif
+      }
+    }
+    auto cell = [](const std::vector<double>& v) {
+      const Stat x = stat_of(v);
+      return numfmt("%.3g", x.med) + " [" + numfmt("%.3g", x.lo) + "–" + numfmt("%.3g", x.hi) + "]";
+    };
+    for (const auto& what : order) {
+      const Times& x = t[what];
+      out << "| " << fx->name << " (" << fx->mesh.faces.size() / 1000 << "k) | " << what << " | " << cell(x.one) << " | "
+          << cell(x.wall) << " | " << cell(x.cpu) << " |\n";
+    }
+#ifdef STRATA_HAVE_FCPW
+    const auto ratio = [&](const std::string& a, const std::string& b, auto Times::*m) {
+      return numfmt("%.1f", stat_of(t[a].*m).med / stat_of(t[b].*m).med);
+    };
+    const std::string total = "strata total (validate + projector)", proj = "strata MeshProjector(mesh, report)";
+    out << "| " << fx->name << " | **ratio strata total / FCPW build** | " << ratio(total, "FCPW build", &Times::one)
+        << " | " << ratio(total, "FCPW build", &Times::wall) << " | " << ratio(total, "FCPW build", &Times::cpu) << " |\n";
+    out << "| " << fx->name << " | ratio strata projector / FCPW build | " << ratio(proj, "FCPW build", &Times::one)
+        << " | " << ratio(proj, "FCPW build", &Times::wall) << " | " << ratio(proj, "FCPW build", &Times::cpu) << " |\n";
+#endif
   }
   return out.str();
 }
@@ -452,6 +556,7 @@ std::string summary(const SummaryReporter& rep) {
 int main(int argc, char** argv) {
   std::vector<std::string> meshes = {"cow", "armadillo", "armadillo-loop1", "armadillo-loop2"};
   std::string markdown;
+  int build_reps = 3;
   std::vector<char*> args;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
@@ -459,6 +564,8 @@ int main(int argc, char** argv) {
       meshes.clear();
       std::stringstream ss(a.substr(16));
       for (std::string m; std::getline(ss, m, ',');) meshes.push_back(m);
+    } else if (a.rfind("--strata_build_reps=", 0) == 0) {
+      build_reps = std::max(0, std::stoi(a.substr(20)));
     } else if (a.rfind("--strata_markdown=", 0) == 0) {
       markdown = a.substr(18);
     } else {
@@ -488,17 +595,27 @@ int main(int argc, char** argv) {
   }
   const std::string accuracy = accuracy_table();
   std::cout << "\nAccuracy (vs brute force in double):\n" << accuracy << '\n';
+  const std::string builds = build_reps > 0 ? build_table(build_reps) : std::string();
+  if (!builds.empty())
+    std::cout << "\nIndex build (what closest needs; " << build_reps << " builds per mesh and mode, interleaved):\n"
+              << builds << '\n';
 
   register_all();
   SummaryReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   const std::string tables = summary(reporter);
   std::cout << "\nSummary (µs/query, median [min–max] over repetitions; ×E = speed-up vs raw Embree "
-               "1 thread, ×C = vs CGAL 1 thread, same points, same clock):\n"
+               "1 thread, ×C = vs CGAL 1 thread"
+#ifdef STRATA_HAVE_FCPW
+               ", ×F = vs FCPW 1 thread"
+#endif
+               ", same points, same clock):\n"
             << tables;
   if (!markdown.empty()) {
     std::ofstream out(markdown);
-    out << "### Meshes\n\n" << setup.str() << "\n### Accuracy\n\n" << accuracy << "\n### Speed\n" << tables;
+    out << "### Meshes\n\n" << setup.str() << "\n### Accuracy\n\n" << accuracy;
+    if (!builds.empty()) out << "\n### Index build (" << build_reps << " builds per mesh and mode, interleaved)\n\n" << builds;
+    out << "\n### Speed\n" << tables;
     std::cerr << "bench_projection: wrote " << markdown << '\n';
   }
   benchmark::Shutdown();
