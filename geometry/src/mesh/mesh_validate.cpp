@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "internal/edge_sides.hpp"
+#include "internal/mesh_input_check.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/mesh_io.hpp"
 
@@ -117,7 +118,7 @@ SurfaceMesh to_surface_mesh(const TriangleMesh& mesh, bool oriented, std::vector
 
 }  // namespace
 
-MeshReport validate_mesh(const TriangleMesh& mesh) {
+void detail::check_mesh_input(const TriangleMesh& mesh) {
   require(!mesh.faces.empty(), "mesh has no faces; validation needs at least one triangle");
   const int nv = static_cast<int>(mesh.vertices.size());
   for (std::size_t f = 0; f < mesh.faces.size(); ++f)
@@ -133,6 +134,10 @@ MeshReport validate_mesh(const TriangleMesh& mesh) {
             "vertex " + std::to_string(i) + " has a coordinate above 1e18 in magnitude, the limit for meshes; "
             "rescale the mesh");
   }
+}
+
+MeshReport validate_mesh(const TriangleMesh& mesh) {
+  detail::check_mesh_input(mesh);
   MeshReport r;
   r.faces = mesh.faces.size();
   r.triangulated_polygons = mesh.triangulated_polygons;
