@@ -487,9 +487,12 @@ std::string summary(const SummaryReporter& rep) {
 /// What `closest` needs, built `reps` times per mesh, the methods interleaved, first on one
 /// thread (tbb::global_control) and then on all cores: strata's validate_mesh (the MeshReport that
 /// picks the sign rule; CGAL's self-intersection test included), MeshProjector(mesh, report) (the
-/// distance tree, the sign data, the start grid, the side labels), and their sum; FCPW's scene
+/// distance tree, the sign data, the start grid, the side labels), their sum, and MeshProjector(mesh)
+/// (both, the validation beside the tree: the same work in less wall time on two cores); FCPW's scene
 /// build, alone and with computeObjectNormals (what its recordNormal needs). Seconds, median
 /// [min–max]; ratios strata / FCPW of the medians.
+const char* const kProjectorOfMesh = "strata MeshProjector(mesh) (validates beside the tree)";
+
 std::string build_table(int reps) {
   struct Times {
     std::vector<double> one, wall, cpu;  // one thread (wall), all cores (wall, process CPU)
@@ -522,6 +525,7 @@ std::string build_table(int reps) {
         if (!t.count(total)) order.push_back(total);
         if (mode == 1) t[total].one.push_back(v.first + p.first);
         else t[total].wall.push_back(v.first + p.first), t[total].cpu.push_back(v.second + p.second);
+        timed(kProjectorOfMesh, mode, [&] { benchmark::DoNotOptimize(MeshProjector(fx->mesh)); });
 #ifdef STRATA_HAVE_FCPW
         timed("FCPW build", mode, [&] { benchmark::DoNotOptimize(sb::make_fcpw(fx->mesh)); });
         timed("FCPW build + computeObjectNormals", mode, [&] { benchmark::DoNotOptimize(sb::make_fcpw(fx->mesh, true)); });
@@ -544,7 +548,10 @@ std::string build_table(int reps) {
     const std::string total = "strata total (validate + projector)", proj = "strata MeshProjector(mesh, report)";
     out << "| " << fx->name << " | **ratio strata total / FCPW build** | " << ratio(total, "FCPW build", &Times::one)
         << " | " << ratio(total, "FCPW build", &Times::wall) << " | " << ratio(total, "FCPW build", &Times::cpu) << " |\n";
-    out << "| " << fx->name << " | ratio strata projector / FCPW build | " << ratio(proj, "FCPW build", &Times::one)
+    out << "| " << fx->name << " | **ratio strata MeshProjector(mesh) / FCPW build** | "
+        << ratio(kProjectorOfMesh, "FCPW build", &Times::one) << " | " << ratio(kProjectorOfMesh, "FCPW build", &Times::wall)
+        << " | " << ratio(kProjectorOfMesh, "FCPW build", &Times::cpu) << " |\n";
+    out << "| " << fx->name << " | ratio strata MeshProjector(mesh, report) / FCPW build | " << ratio(proj, "FCPW build", &Times::one)
         << " | " << ratio(proj, "FCPW build", &Times::wall) << " | " << ratio(proj, "FCPW build", &Times::cpu) << " |\n";
 #endif
   }
