@@ -4,7 +4,7 @@
 // evaluated in double precision; ties (within tie_tol) go to the smallest face index.
 #include <embree3/rtcore.h>
 #include <tbb/parallel_for.h>
-#include <tbb/parallel_invoke.h>
+#include <tbb/task_group.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
@@ -70,21 +70,22 @@ MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()
   m.mesh = std::move(mesh);
   MeshReport report;
   std::exception_ptr validate_failed, build_failed;
-  tbb::parallel_invoke(
-      [&] {
-        try {
-          report = validate_mesh(m.mesh);
-        } catch (...) {
-          validate_failed = std::current_exception();
-        }
-      },
-      [&] {
-        try {
-          m.build_geometry();
-        } catch (...) {
-          build_failed = std::current_exception();
-        }
-      });
+  // The tree is offered to another thread and validation runs here; with no thread free, the
+  // tree is built after validation (at wait()), the order of a serial build, whose freed memory it reuses.
+  tbb::task_group beside;
+  beside.run([&] {
+    try {
+      m.build_geometry();
+    } catch (...) {
+      build_failed = std::current_exception();
+    }
+  });
+  try {
+    report = validate_mesh(m.mesh);
+  } catch (...) {
+    validate_failed = std::current_exception();
+  }
+  beside.wait();
   if (validate_failed) std::rethrow_exception(validate_failed);
   if (build_failed) std::rethrow_exception(build_failed);
   m.build_from_report(std::move(report));

@@ -118,21 +118,24 @@ SurfaceMesh to_surface_mesh(const TriangleMesh& mesh, bool oriented, std::vector
 
 }  // namespace
 
+// The messages are built only on failure (built for every face and vertex, they were ~5 % of
+// validation on armadillo).
 void detail::check_mesh_input(const TriangleMesh& mesh) {
   require(!mesh.faces.empty(), "mesh has no faces; validation needs at least one triangle");
   const int nv = static_cast<int>(mesh.vertices.size());
   for (std::size_t f = 0; f < mesh.faces.size(); ++f)
     for (int v : mesh.faces[f])
-      require(v >= 0 && v < nv, "face " + std::to_string(f) + " references vertex " + std::to_string(v) +
-                                    " but the mesh has " + std::to_string(nv) + " vertices (index out of range)");
+      if (!(v >= 0 && v < nv))
+        throw Error("face " + std::to_string(f) + " references vertex " + std::to_string(v) + " but the mesh has " +
+                    std::to_string(nv) + " vertices (index out of range)");
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     const Vec3& p = mesh.vertices[i];
-    require(p.allFinite(), "vertex " + std::to_string(i) + " has a non-finite coordinate");
+    if (!p.allFinite()) throw Error("vertex " + std::to_string(i) + " has a non-finite coordinate");
     // Beyond the limit squared distances overflow and the distance tree's float boxes become
     // infinite (a 1e308 triangle crashed Embree's build); see kMaxCoordinate.
-    require(p.cwiseAbs().maxCoeff() <= kMaxCoordinate,
-            "vertex " + std::to_string(i) + " has a coordinate above 1e18 in magnitude, the limit for meshes; "
-            "rescale the mesh");
+    if (!(p.cwiseAbs().maxCoeff() <= kMaxCoordinate))
+      throw Error("vertex " + std::to_string(i) + " has a coordinate above 1e18 in magnitude, the limit for meshes; "
+                  "rescale the mesh");
   }
 }
 
