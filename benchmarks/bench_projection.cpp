@@ -488,10 +488,10 @@ std::string summary(const SummaryReporter& rep) {
 /// thread (tbb::global_control) and then on all cores: strata's validate_mesh (the MeshReport that
 /// picks the sign rule; CGAL's self-intersection test included), MeshProjector(mesh, report) (the
 /// distance tree, the sign data, the start grid, the side labels), their sum, and MeshProjector(mesh)
-/// (both, the validation beside the tree: the same work in less wall time on two cores); FCPW's scene
+/// (the constructor that does both); FCPW's scene
 /// build, alone and with computeObjectNormals (what its recordNormal needs). Seconds, median
 /// [min–max]; ratios strata / FCPW of the medians.
-const char* const kProjectorOfMesh = "strata MeshProjector(mesh) (validates beside the tree)";
+const char* const kProjectorOfMesh = "strata MeshProjector(mesh) (the constructor: validates, then builds)";
 
 std::string build_table(int reps) {
   struct Times {

@@ -348,37 +348,3 @@ TEST(MeshProjector, RejectsBadInput) {
   EXPECT_THROW(proj.closest(Vec3(std::nan(""), 0, 0)), Error);
   EXPECT_THROW(proj.closest_all({Vec3::Zero(), Vec3(0, INFINITY, 0)}), Error);
 }
-
-// MeshProjector(mesh) validates beside building its tree (issue 15): the same report, sign rule
-// and answers as building from a report validated first, and validation's errors first (the
-// projector's own, after validation: MeshLimits.MeshOfOnePointIsRefused).
-TEST(MeshProjector, ValidatingBesideTheTreeChangesNothing) {
-  for (const char* name : {"cow.off", "elephant.off", "camel.off"}) {
-    SCOPED_TRACE(name);
-    const TriangleMesh mesh = load_mesh(std::string(STRATA_MESH_DIR) + "/" + name);
-    const MeshProjector beside(mesh), serial(mesh, validate_mesh(mesh));
-    EXPECT_EQ(beside.report().summary(), serial.report().summary());
-    EXPECT_EQ(beside.report().self_intersecting_faces, serial.report().self_intersecting_faces);
-    EXPECT_EQ(beside.sign_rule(), serial.sign_rule());
-    auto pts = near_points(serial, 400, -0.02, 0.05, 61);
-    const auto in_box = box_points(serial, 100, 1.5, 62);
-    pts.insert(pts.end(), in_box.begin(), in_box.end());
-    for (const auto& p : pts) {
-      const MeshPoint a = beside.closest(p), b = serial.closest(p);
-      ASSERT_EQ(a.face, b.face);
-      ASSERT_EQ(a.point, b.point);
-      ASSERT_EQ(a.signed_distance, b.signed_distance);
-      ASSERT_EQ(a.normal, b.normal);
-      ASSERT_EQ(a.ties, b.ties);
-    }
-  }
-  TriangleMesh bad;
-  bad.vertices = {Vec3::Zero(), Vec3::UnitX(), Vec3::UnitY()};
-  bad.faces = {{0, 1, 3}};
-  try {
-    MeshProjector p(bad);
-    FAIL() << "a bad index was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("index out of range"), std::string::npos) << e.what();
-  }
-}

@@ -96,11 +96,6 @@ struct MeshProjector::Impl {
     return c;
   }
 
-  /// What does not depend on the MeshReport: box, distance tree, face order, vertex-face lists,
-  /// normals, grid. Reads `mesh` only, so validate_mesh(mesh) may run beside it.
-  void build_geometry();
-  /// The rest, from the report: sign rule, winding tree (winding rule), side labels, crossing references.
-  void build_from_report(MeshReport r);
   void build_grid();
   void build_sign();
   void build_side_labels();

@@ -4,7 +4,6 @@
 // evaluated in double precision; ties (within tie_tol) go to the smallest face index.
 #include <embree3/rtcore.h>
 #include <tbb/parallel_for.h>
-#include <tbb/task_group.h>
 #include <tbb/parallel_sort.h>
 
 #include <algorithm>
@@ -12,7 +11,6 @@
 #include <cmath>
 #include <cstdint>
 
-#include "internal/mesh_input_check.hpp"
 #include "internal/mesh_projector_impl.hpp"
 #include "strata/geometry/error.hpp"
 
@@ -51,56 +49,18 @@ void check_point(const Vec3& p) {
 
 }  // namespace
 
-namespace {
-std::uint64_t next_projector_id() {
-  static std::atomic<std::uint64_t> next_id{1};
-  return next_id++;
-}
-}  // namespace
-
-// The full validation (CGAL's self-intersection test included) picks the sign rule, so closest()
-// needs it; the tree, the normals and the grid do not need its answer. They are built side by
-// side (armadillo, 52k faces, 2 cores: validation 0.12 s, the rest 0.11 s). Validation's
-// throwing checks run first, so that neither side reads a bad index; errors are raised in the
-// order of a serial build (validation's first).
 MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()) {
-  detail::check_mesh_input(mesh);  // throws for an empty mesh, bad indices or coordinates
-  auto& m = *impl_;
-  m.id = next_projector_id();
-  m.mesh = std::move(mesh);
-  MeshReport report;
-  std::exception_ptr validate_failed, build_failed;
-  // The tree is offered to another thread and validation runs here; with no thread free, the
-  // tree is built after validation (at wait()), the order of a serial build, whose freed memory it reuses.
-  tbb::task_group beside;
-  beside.run([&] {
-    try {
-      m.build_geometry();
-    } catch (...) {
-      build_failed = std::current_exception();
-    }
-  });
-  try {
-    report = validate_mesh(m.mesh);
-  } catch (...) {
-    validate_failed = std::current_exception();
-  }
-  beside.wait();
-  if (validate_failed) std::rethrow_exception(validate_failed);
-  if (build_failed) std::rethrow_exception(build_failed);
-  m.build_from_report(std::move(report));
+  MeshReport report = validate_mesh(mesh);  // throws for an empty mesh or bad indices
+  *this = MeshProjector(std::move(mesh), std::move(report));
 }
 
 MeshProjector::MeshProjector(TriangleMesh mesh, MeshReport report) : impl_(std::make_unique<Impl>()) {
   auto& m = *impl_;
-  m.id = next_projector_id();
+  static std::atomic<std::uint64_t> next_id{1};
+  m.id = next_id++;
+  m.report = std::move(report);
   m.mesh = std::move(mesh);
-  m.build_geometry();
-  m.build_from_report(std::move(report));
-}
-
-void MeshProjector::Impl::build_geometry() {
-  auto& m = *this;
+  m.rule = m.report.clean() ? SignRule::pseudo_normal : SignRule::winding_number;
   for (const auto& f : m.mesh.faces)
     for (int v : f) m.box.lo = m.box.lo.cwiseMin(m.mesh.vertices[v]), m.box.hi = m.box.hi.cwiseMax(m.mesh.vertices[v]);
   m.diag = m.box.diagonal();
@@ -145,14 +105,8 @@ void MeshProjector::Impl::build_geometry() {
     for (int v : m.faces[f]) m.vf_faces[fill[v]++] = static_cast<int>(f);
   m.build_sign();
   m.build_grid();
-}
-
-void MeshProjector::Impl::build_from_report(MeshReport r) {
-  report = std::move(r);
-  rule = report.clean() ? SignRule::pseudo_normal : SignRule::winding_number;
-  if (rule == SignRule::winding_number) winding_tree();  // every query may need it
-  build_side_labels();  // uses the search
-  build_crossing_references();
+  m.build_side_labels();  // uses the search
+  m.build_crossing_references();
 }
 
 MeshProjector::~MeshProjector() = default;

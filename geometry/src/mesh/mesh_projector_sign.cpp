@@ -94,6 +94,7 @@ void MeshProjector::Impl::build_sign() {
     for (std::size_t k = i; k < j; ++k) edge_normal[sides[k].face][sides[k].slot] = sum;
     return true;
   });
+  if (rule == SignRule::winding_number) winding_tree();  // every query may need it
 }
 
 const detail::WindingTree& MeshProjector::Impl::winding_tree() const {

@@ -14,7 +14,6 @@
 #include <sstream>
 
 #include "internal/edge_sides.hpp"
-#include "internal/mesh_input_check.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/mesh_io.hpp"
 
@@ -118,9 +117,9 @@ SurfaceMesh to_surface_mesh(const TriangleMesh& mesh, bool oriented, std::vector
 
 }  // namespace
 
-// The messages are built only on failure (built for every face and vertex, they were ~5 % of
-// validation on armadillo).
-void detail::check_mesh_input(const TriangleMesh& mesh) {
+MeshReport validate_mesh(const TriangleMesh& mesh) {
+  // The messages are built only on failure (built for every face and vertex, they were ~4 % of
+  // validation on armadillo).
   require(!mesh.faces.empty(), "mesh has no faces; validation needs at least one triangle");
   const int nv = static_cast<int>(mesh.vertices.size());
   for (std::size_t f = 0; f < mesh.faces.size(); ++f)
@@ -137,10 +136,6 @@ void detail::check_mesh_input(const TriangleMesh& mesh) {
       throw Error("vertex " + std::to_string(i) + " has a coordinate above 1e18 in magnitude, the limit for meshes; "
                   "rescale the mesh");
   }
-}
-
-MeshReport validate_mesh(const TriangleMesh& mesh) {
-  detail::check_mesh_input(mesh);
   MeshReport r;
   r.faces = mesh.faces.size();
   r.triangulated_polygons = mesh.triangulated_polygons;
