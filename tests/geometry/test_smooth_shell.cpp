@@ -268,7 +268,7 @@ TEST_P(SmoothShellMesh, ZeroHeightIsTheMesh) {
     const int k = i % 3;
     const auto V = s.lift(f, Vec3::Unit(k), 0.0);
     EXPECT_EQ(V.point, c.mesh.vertices[t[k]]);
-    EXPECT_LE((V.normal - s.vertex_normals()[t[k]]).norm(), 1e-15);
+    EXPECT_LE((V.normal - s.surface_normals()[t[k]]).norm(), 1e-15);
     // At a vertex z is the Euclidean distance (unit normal there).
     const double z = 0.5 * s.thickness();
     EXPECT_NEAR((s.lift(f, Vec3::Unit(k), z).point - c.mesh.vertices[t[k]]).norm(), z, 1e-15 * c.diag);
@@ -453,6 +453,8 @@ TEST(SmoothShell, IcosphereJacobianLimitIsTheRadius) {
   double max_dev = 0;
   for (std::size_t v = 0; v < m.vertices.size(); ++v)
     max_dev = std::max(max_dev, (s.vertex_normals()[v] - m.vertices[v] / R).norm());
+  for (std::size_t v = 0; v < m.vertices.size(); ++v)
+    max_dev = std::max(max_dev, (s.surface_normals()[v] - m.vertices[v] / R).norm());
   EXPECT_LE(max_dev, 0.02);
   // Radial normals are not exact, so the limit is R only to O(normal deviation).
   EXPECT_NEAR(s.jacobian_limit(), R, 0.1 * R);
@@ -468,6 +470,7 @@ TEST(SmoothShell, OctahedronJacobianLimitExact) {
   m.faces = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
   SmoothShell s(m);
   for (std::size_t v = 0; v < 6; ++v) EXPECT_LE((s.vertex_normals()[v] - m.vertices[v]).norm(), 1e-15);
+  for (std::size_t v = 0; v < 6; ++v) EXPECT_LE((s.surface_normals()[v] - m.vertices[v]).norm(), 1e-15);
   EXPECT_NEAR(s.jacobian_limit(), 1.0, 1e-12);
 }
 
@@ -480,7 +483,7 @@ TEST(SmoothShell, CubeCornerNormalsAngleWeighted) {
   SmoothShell s(m);
   for (int i = 0; i < 8; ++i) {
     const Vec3 expect = (m.vertices[i] - Vec3::Constant(0.5)).normalized();
-    EXPECT_LE((s.vertex_normals()[i] - expect).norm(), 1e-15) << "vertex " << i;
+    EXPECT_LE((s.surface_normals()[i] - expect).norm(), 1e-15) << "vertex " << i;
   }
   // The inner side of a cube collapses at depth 0.5 (offset faces meet at the centre).
   EXPECT_GT(s.thickness(), 0.05);
@@ -511,7 +514,7 @@ TEST(SmoothShell, FoldRepairMakesNormalVisible) {
   m.faces = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 5, 6}};
   SmoothShell s(m);
   const Vec3 wall = Vec3(1, 0, -0.6).normalized();
-  const Vec3 n = s.vertex_normals()[0];
+  const Vec3 n = s.surface_normals()[0];
   EXPECT_NEAR(n.dot(Vec3::UnitZ()), n.dot(wall), 1e-12);
   EXPECT_GT(n.dot(wall), 0.45);
   EXPECT_TRUE(s.folded_faces().empty());

@@ -112,71 +112,79 @@ TEST(SmoothShellFar, IsContinuousAcrossEdgesAndInHeight) {
   }
 }
 
-// The smoothed normals against an independent geodesic search: a plain Dijkstra over the whole
-// edge graph (std::set, no radius cut-off), then the same weights.
-TEST(SmoothShellFar, SmoothedNormalsMatchAnIndependentGeodesicAverage) {
+// The fibre directions against an independent implementation of the documented smoothing:
+// rounds = ceil((5 % of the diagonal / mean edge length)^2) (at most 400) of n_v <- normalised
+// (n_v + sum of its neighbours' n_w) over per-vertex neighbour sets, starting from the surface
+// normals; then the fold repair, which this mesh does not need (every fibre is within 84 degrees
+// of its faces' normals, checked below).
+TEST(SmoothShellFar, FibresAreTheDocumentedSmoothing) {
   FarCase& c = far_case("bunny00.off");
   const auto& mesh = c.mesh;
   const std::size_t nv = mesh.vertices.size();
   std::vector<std::set<int>> adj(nv);
-  std::vector<double> area(nv, 0.0);
+  for (const auto& t : mesh.faces)
+    for (int j = 0; j < 3; ++j) adj[t[j]].insert(t[(j + 1) % 3]), adj[t[(j + 1) % 3]].insert(t[j]);
+  double length = 0;
+  long edges = 0;
+  for (std::size_t v = 0; v < nv; ++v)
+    for (int w : adj[v])
+      if (static_cast<int>(v) < w) length += (mesh.vertices[v] - mesh.vertices[w]).norm(), ++edges;
+  const int rounds = static_cast<int>(std::min(400.0, std::ceil(std::pow(0.05 * c.diag / (length / edges), 2))));
+  std::vector<Vec3> n = c.shell->surface_normals();
+  for (int r = 0; r < rounds; ++r) {
+    std::vector<Vec3> next(nv);
+    for (std::size_t v = 0; v < nv; ++v) {
+      Vec3 s = n[v];
+      for (int w : adj[v]) s += n[w];
+      next[v] = s.norm() > 1e-9 ? Vec3(s.normalized()) : n[v];
+    }
+    n = next;
+  }
+  double worst = 0, min_dot = 1;
+  for (std::size_t v = 0; v < nv; ++v) worst = std::max(worst, (n[v] - c.shell->vertex_normals()[v]).norm());
   for (const auto& t : mesh.faces) {
-    const double a = 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).norm();
-    for (int j = 0; j < 3; ++j) {
-      adj[t[j]].insert(t[(j + 1) % 3]);
-      adj[t[(j + 1) % 3]].insert(t[j]);
-      area[t[j]] += a / 3;
-    }
+    const Vec3 fn = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).normalized();
+    for (int v : t) min_dot = std::min(min_dot, fn.dot(c.shell->vertex_normals()[v]));
   }
-  const double r = 0.05 * c.diag;
-  const auto& n = c.shell->vertex_normals();
-  double worst = 0;
-  for (std::size_t s = 0; s < nv; s += 211) {
-    std::vector<double> d(nv, 1e300);
-    std::set<std::pair<double, int>> open{{0.0, static_cast<int>(s)}};
-    d[s] = 0;
-    while (!open.empty()) {
-      const auto [dv, v] = *open.begin();
-      open.erase(open.begin());
-      for (int w : adj[v]) {
-        const double nd = dv + (mesh.vertices[v] - mesh.vertices[w]).norm();
-        if (nd < d[w]) open.erase({d[w], w}), d[w] = nd, open.insert({nd, w});
-      }
-    }
-    Vec3 sum = Vec3::Zero();
-    for (std::size_t v = 0; v < nv; ++v)
-      if (d[v] < r) {
-        const double x = d[v] / r;
-        sum += area[v] * (1 - x * x) * (1 - x * x) * n[v];
-      }
-    worst = std::max(worst, (sum.normalized() - c.shell->far_normals()[s]).norm());
-  }
+  std::printf("[far] bunny00 fibres: %d rounds, max difference %.2e, min fibre . face normal %.3f\n", rounds, worst, min_dot);
+  EXPECT_GT(rounds, 10);
+  EXPECT_GT(min_dot, 0.1);
   EXPECT_LE(worst, 1e-12);
 }
 
-// What lift_far is for: a fingertip lifted by z stays about z from the surface. Measured at
-// z = 4.7 % of the diagonal (the planner's default lift on an object fitted to the hand) from
-// every vertex (barycentric corner) and every face centre, against the exact signed distance;
-// the shell's own lift continued (sum b_k (v_k + z n_k)) for comparison.
+// What the fibres and lift_far are for: a fingertip lifted by z stays about z from the surface.
+// Measured at z = 4.7 % of the diagonal (the planner's default lift on an object fitted to the
+// hand) from every vertex and every face centre, against the exact signed distance; compared
+// with the map the shell had before (unsmoothed angle-weighted normals, sum b_k (v_k + z s_k)).
 TEST(SmoothShellFar, KeepsTheLiftHeightFromTheSurface) {
-  for (const char* name : kMeshes) {
-    FarCase& c = far_case(name);
+  struct Bar {
+    const char* mesh;
+    double p1;  // the 1st percentile of distance / z must be at least this
+  };
+  // cow's legs and ears are thinner than 4.7 % of its diagonal: no lift keeps its height there.
+  for (const Bar bar : {Bar{"bunny00.off", 0.6}, Bar{"fandisk.off", 0.6}, Bar{"cow.off", -0.3}, Bar{"mushroom.off", 0.9}}) {
+    FarCase& c = far_case(bar.mesh);
     const strata::MeshProjector proj(c.mesh);
     const double z = 0.047 * c.diag;
-    std::vector<double> far, plain;
+    const auto& sn = c.shell->surface_normals();
+    std::vector<double> far, before;
     for (int f = 0; f < static_cast<int>(c.mesh.faces.size()); ++f) {
       if (is_degenerate(c.mesh, f)) continue;
+      const auto& t = c.mesh.faces[f];
       for (const Vec3& b : {Vec3(1, 0, 0), Vec3(1.0 / 3, 1.0 / 3, 1.0 / 3)}) {
         far.push_back(proj.closest(c.shell->lift_far(f, b, z).point).signed_distance / z);
-        plain.push_back(proj.closest(c.shell->lift(f, b, z).point).signed_distance / z);
+        Vec3 old = Vec3::Zero();
+        for (int k = 0; k < 3; ++k) old += b[k] * (c.mesh.vertices[t[k]] + z * sn[t[k]]);
+        before.push_back(proj.closest(old).signed_distance / z);
       }
     }
     std::sort(far.begin(), far.end());
-    std::sort(plain.begin(), plain.end());
+    std::sort(before.begin(), before.end());
     auto q = [](const std::vector<double>& v, double p) { return v[static_cast<std::size_t>(p * (v.size() - 1))]; };
-    std::printf("[far] %-13s distance / z: far min %.3f p1 %.3f p10 %.3f median %.3f | shell lift min %.3f p1 %.3f p10 %.3f median %.3f\n",
-                name, far.front(), q(far, 0.01), q(far, 0.1), q(far, 0.5), plain.front(), q(plain, 0.01), q(plain, 0.1),
-                q(plain, 0.5));
-    EXPECT_GE(q(far, 0.01), q(plain, 0.01)) << name;
+    std::printf("[far] %-13s distance / z: lift_far min %.3f p1 %.3f p10 %.3f median %.3f | before min %.3f p1 %.3f p10 %.3f median %.3f\n",
+                bar.mesh, far.front(), q(far, 0.01), q(far, 0.1), q(far, 0.5), before.front(), q(before, 0.01),
+                q(before, 0.1), q(before, 0.5));
+    EXPECT_GE(q(far, 0.01), bar.p1) << bar.mesh;
+    EXPECT_GE(q(far, 0.01), q(before, 0.01)) << bar.mesh;
   }
 }

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 #include <sstream>
 
 #include "smooth_shell_detail.hpp"
@@ -33,15 +32,15 @@ std::string fmt_point(const Vec3& p) {
 
 struct SmoothShell::Impl {
   TriangleMesh mesh;
-  std::vector<Vec3> normals;
+  std::vector<Vec3> normals;          // fibre directions: smoothed, fold-repaired unit vertex normals
+  std::vector<Vec3> surface_normals;  // angle-weighted, fold-repaired unit vertex normals (Lifted::normal)
+  std::vector<double> far_start;      // tau_k (lift_far)
   std::vector<FaceFrame> frames;
   std::vector<int> vf_offset, vf_ids;  // vertex -> incident faces (CSR)
   smooth_detail::ThicknessLimits limits;
   smooth_detail::BoxBvh bvh;           // prism boxes at |z| <= each face's thickness (padded)
   double diagonal = 0;
   std::vector<int> folded;            // faces left out of the shell (see docs)
-  std::once_flag far_once;            // the far field is built on the first lift above the shell
-  smooth_detail::FarField far;
 
   // Deterministic preference among valid hits: most interior, then smallest face.
   static bool better(const FaceHit& a, int fa, const FaceHit& b, int fb) {
@@ -126,6 +125,14 @@ SmoothShell::SmoothShell(const TriangleMesh& mesh) : impl_(std::make_unique<Impl
                   " has no normal (its faces are degenerate or cancel out); repair the mesh or use closest mode");
     // unused vertices keep the zero vector: no face lifts them
   }
+  // The fibres: the normals smoothed along the surface (docs/smooth-shell.md, "Fibres"), so that
+  // the shell is as thick as the shape allows rather than the creases of the triangulation, then
+  // repaired where that folds as above. The surface normals stay for Lifted::normal.
+  m.surface_normals = m.normals;
+  m.normals = smooth_detail::smoothed_normals(mesh, m.surface_normals, smooth_detail::kFibreSmoothing * m.diagonal);
+  for (int v = 0; v < nv; ++v)
+    if (used[v] && !incident[v].empty() && !(smooth_detail::min_dot(m.normals[v], incident[v]) > kFoldDot))
+      m.normals[v] = smooth_detail::most_visible_direction(incident[v], m.normals[v]);
 
   m.frames.resize(nf);
   for (int f = 0; f < nf; ++f) {
@@ -157,6 +164,7 @@ SmoothShell::SmoothShell(const TriangleMesh& mesh) : impl_(std::make_unique<Impl
     for (int v : mesh.faces[f]) m.vf_ids[fill[v]++] = f;
 
   m.limits = smooth_detail::compute_thickness(mesh, m.frames, m.normals, m.diagonal);
+  m.far_start = smooth_detail::far_starts(mesh, m.limits.face_thickness);
   if (!(m.limits.thickness > 0))
     throw Error("smooth shell: the computed shell thickness is zero (Jacobian limit " +
                 std::to_string(m.limits.jacobian) + ", overlap limit " + std::to_string(m.limits.overlap) +
@@ -188,16 +196,17 @@ Lifted SmoothShell::lift(int face, const Vec3& barycentric, double z) const {
     throw Error("smooth lift: barycentric coordinates must be >= 0 and sum to 1, got " + fmt_point(barycentric));
   const auto& t = m.mesh.faces[face];
   Lifted out;
-  Vec3 n = Vec3::Zero();
+  Vec3 n = Vec3::Zero(), sn = Vec3::Zero();
   for (int k = 0; k < 3; ++k) {
     out.surface_point += barycentric[k] * m.mesh.vertices[t[k]];
     n += barycentric[k] * m.normals[t[k]];
+    sn += barycentric[k] * m.surface_normals[t[k]];
   }
   // x = sum b_k (v_k + z n_k) = x(b) + z N(b): linear in b for fixed z.
   out.point = out.surface_point + z * n;
-  const double len = n.norm();
-  if (!(len > 0)) throw Error("smooth lift: the interpolated normal vanishes on face " + std::to_string(face));
-  out.normal = n / len;
+  const double len = sn.norm();
+  if (!(len > 0 && n.norm() > 0)) throw Error("smooth lift: the interpolated normal vanishes on face " + std::to_string(face));
+  out.normal = sn / len;
   out.face = face;
   return out;
 }
@@ -209,29 +218,20 @@ Lifted SmoothShell::lift_far(int face, const Vec3& barycentric, double z) const 
   double start = 0;
   for (int k = 0; k < 3; ++k) start += barycentric[k] * far_start(t[k]);
   if (std::abs(z) <= start) return lift(face, barycentric, z);
-  // Above the shell: from its top (or bottom) on along the smoothed normal field, so that the
-  // height stays close to the distance from the surface where vertex normals diverge or shrink.
+  // Above the shell: from its top (or bottom) on along the unit fibre direction, so that the
+  // height stays close to the distance from the surface where the fibres diverge (and shrink).
   const double s = z > 0 ? start : -start;
   Vec3 n = Vec3::Zero();
-  for (int k = 0; k < 3; ++k) n += barycentric[k] * m.far.normals[static_cast<std::size_t>(t[k])];
+  for (int k = 0; k < 3; ++k) n += barycentric[k] * m.normals[static_cast<std::size_t>(t[k])];
   const double len = n.norm();
   const Vec3 dir = len > 0 ? Vec3(n / len) : out.normal;
   out.point = lift(face, barycentric, s).point + (z - s) * dir;
   return out;
 }
 
-double SmoothShell::far_start(int vertex) const {
-  Impl& m = *impl_;
-  std::call_once(m.far_once, [&m] {
-    m.far = smooth_detail::compute_far_field(m.mesh, m.normals, m.limits.face_thickness, m.diagonal);
-  });
-  return m.far.start.at(static_cast<std::size_t>(vertex));
-}
+double SmoothShell::far_start(int vertex) const { return impl_->far_start.at(static_cast<std::size_t>(vertex)); }
 
-const std::vector<Vec3>& SmoothShell::far_normals() const {
-  far_start(0);
-  return impl_->far.normals;
-}
+const std::vector<Vec3>& SmoothShell::surface_normals() const { return impl_->surface_normals; }
 
 void SmoothShell::Impl::outside(const Vec3& p) const {
   std::ostringstream msg;

@@ -96,24 +96,18 @@ std::array<Vec3, 6> prism_points(const FaceFrame& f, double t);
 
 namespace strata::smooth_detail {
 
-/// What the smooth lift uses above the shell (docs/smooth-shell.md, "Above the shell"):
-/// per vertex, the shell height where the far lift starts and a normal smoothed over a
-/// geodesic disk.
-struct FarField {
-  std::vector<double> start;       // tau_k: min face_thickness of the vertex's invertible faces
-  std::vector<Vec3> normals;       // unit smoothed normals (zero for unused vertices)
-  double radius = 0;               // geodesic smoothing radius used
-};
+/// Geodesic scale of the fibre smoothing, as a fraction of the bounding-box diagonal.
+constexpr double kFibreSmoothing = 0.05;
+/// Most rounds of the smoothing (very dense meshes are then smoothed over a smaller scale).
+constexpr int kMaxSmoothingRounds = 400;
 
-/// Geodesic radius of the normal smoothing, as a fraction of the bounding-box diagonal.
-constexpr double kFarSmoothingRadius = 0.05;
-/// Most vertices one smoothing disk visits (dense meshes: the disk is then smaller than the radius).
-constexpr int kFarMaxVertices = 4096;
+/// Unit normals diffused over the mesh's edge graph: `rounds` = (radius / mean edge length)^2
+/// (at most kMaxSmoothingRounds) rounds of n_v <- normalised (n_v + sum of the neighbours' n_w),
+/// which spreads each normal over about `radius` along the surface, not across a thin part.
+std::vector<Vec3> smoothed_normals(const TriangleMesh& mesh, const std::vector<Vec3>& normals, double radius);
 
-/// tau_k and the smoothed normals: each vertex's normal is the average of the unit vertex normals
-/// within geodesic (edge-path) distance kFarSmoothingRadius * diagonal, weighted by vertex area
-/// times (1 - (d / radius)^2)^2.
-FarField compute_far_field(const TriangleMesh& mesh, const std::vector<Vec3>& normals,
-                           const std::vector<double>& face_thickness, double diagonal);
+/// tau_k: the smallest face_thickness of the invertible faces around each vertex (the smallest
+/// positive one of all faces if none around it is).
+std::vector<double> far_starts(const TriangleMesh& mesh, const std::vector<double>& face_thickness);
 
 }  // namespace strata::smooth_detail

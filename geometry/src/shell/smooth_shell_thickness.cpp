@@ -22,7 +22,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kJacobianSafety = 0.5;  // keep the Jacobian away from 0: well-conditioned inverse
 constexpr double kOverlapSafety = 0.9;   // the hull test is already conservative (hull contains prism)
-constexpr double kCapFraction = 0.1;     // never more than 10 % of the bounding-box diagonal
+constexpr double kCapFraction = 0.05;    // never more than 5 % of the bounding-box diagonal
 constexpr double kDefectFraction = 0.01; // pairs touching below 1 % of their edge length are defects
 
 // Shortest edge of a face: the length scale of "nearly touching".

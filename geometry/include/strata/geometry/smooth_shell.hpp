@@ -1,7 +1,7 @@
 #pragma once
 // The smooth shell map of a triangle mesh ("smooth" mode, docs/smooth-shell.md):
-// lift (face, b, z) -> x = sum_k b_k (v_k + z n_k) with unit angle-weighted vertex
-// normals n_k, and its exact inverse inside a computed shell |z| <= thickness().
+// lift (face, b, z) -> x = sum_k b_k (v_k + z n_k) with unit vertex normals n_k smoothed along
+// the surface (the fibres), and its exact inverse inside a computed shell |z| <= thickness().
 // Unlike the closest-point map, a point at constant z moves continuously across edges.
 #include <memory>
 #include <vector>
@@ -27,21 +27,19 @@ class SmoothShell {
   SmoothShell(SmoothShell&&) noexcept;
   SmoothShell& operator=(SmoothShell&&) noexcept;
 
-  /// x = sum_k b_k (v_k + z n_k); normal = normalised sum_k b_k n_k. Defined for any z,
+  /// x = sum_k b_k (v_k + z n_k) with the fibre directions n_k = vertex_normals(); normal =
+  /// normalised sum_k b_k s_k with the surface normals s_k = surface_normals(). Defined for any z,
   /// invertible by project() for |z| <= thickness(). Throws for a bad face or barycentric.
   Lifted lift(int face, const Vec3& barycentric, double z) const;
   /// The lift at any height (docs/smooth-shell.md, "Above the shell"): lift(face, b, z) for
   /// |z| <= tau(b) = sum_k b_k far_start(v_k), which is >= thickness() and <= face_thickness(face);
-  /// beyond, lift(face, b, +-tau) + (z -+ tau) N(b), N the normalised interpolation of
-  /// far_normals(). Continuous in (face, b, z), across edges too; not invertible above tau.
-  /// The normal returned is lift's (the surface's smooth normal). Same argument checks as lift.
+  /// beyond, lift(face, b, +-tau) + (z -+ tau) N(b), N the normalised interpolation of the fibre
+  /// directions vertex_normals(). Continuous in (face, b, z), across edges too; not invertible
+  /// above tau. The normal returned is lift's. Same argument checks as lift.
   Lifted lift_far(int face, const Vec3& barycentric, double z) const;
   /// tau_k: the smallest face_thickness of the invertible faces around vertex k (the global
-  /// thickness() if it has none). Built on first use, like far_normals().
+  /// thickness() if it has none).
   double far_start(int vertex) const;
-  /// Unit vertex normals averaged over a geodesic disk of 5 % of the bounding-box diagonal
-  /// (at most 4096 vertices), weighted by vertex area times (1 - (d/r)^2)^2.
-  const std::vector<Vec3>& far_normals() const;
   /// The unique (face, b, z) with lift(face, b, z) == p and |z| <= face_thickness(face); on shared
   /// edges/vertices the face with the most interior b (then the smallest index).
   /// Throws strata::Error if p is outside the shell (message gives thickness and distance).
@@ -56,8 +54,12 @@ class SmoothShell {
   /// |z| <= face_thickness(face), as thick as the mesh allows near that face (0 for degenerate
   /// and folded faces). Throws strata::Error for a bad face.
   double face_thickness(int face) const;
-  /// Unit angle-weighted vertex normals, one per mesh vertex.
+  /// The fibre directions n_k, one per mesh vertex: the unit angle-weighted vertex normals
+  /// smoothed along the surface over 5 % of the bounding-box diagonal (docs/smooth-shell.md,
+  /// "Fibres"), repaired where they would fold.
   const std::vector<Vec3>& vertex_normals() const;
+  /// The unit angle-weighted vertex normals (repaired where they fold): the normal lift reports.
+  const std::vector<Vec3>& surface_normals() const;
   /// The two bounds thickness() is built from, before the safety factors (for reports).
   double jacobian_limit() const;  ///< smallest |z| at which some offset prism's Jacobian vanishes
   double overlap_limit() const;   ///< smallest |z| at which prisms of faces sharing no vertex may touch
