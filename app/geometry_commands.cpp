@@ -58,7 +58,7 @@ void add_common(CLI::App& cmd, GeometryOptions& o, const char* input_flag, const
   cmd.add_option("--out", o.out, "output CSV file, - for standard output")->capture_default_str();
   cmd.add_option("--mode", o.mode, "closest | smooth")->capture_default_str();
   cmd.add_option("--chart", o.chart,
-                 "where a mesh's (u, v) come from: auto | texture | radial | parameterization | none "
+                 "where a mesh's (u, v) come from: auto | texture | radial | spherical | parameterization | atlas | none "
                  "(none: closest mode with u, v left empty, no chart to build)")
       ->capture_default_str();
   // For tests of the streaming (several chunks on a small table); not part of the interface.

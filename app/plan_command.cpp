@@ -87,6 +87,9 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--dt", o->job.dt, "sampling period of trajectory.csv (s)")->capture_default_str();
   cmd->add_option("--timing", o->job.timing, "time scaling of every flow: quintic | cubic")->capture_default_str();
   cmd->add_option("--fit", o->job.fit, "scale the object to the hand: auto (meshes only) | on | off")->capture_default_str();
+  cmd->add_option("--chart", o->job.chart,
+                  "where a mesh's (u, v) come from: auto | texture | radial | spherical | parameterization")
+      ->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
   cmd->add_option("--time-limit", o->job.time_limit, "seconds the planner may search before it gives up")->capture_default_str();
   cmd->add_flag("--no-pictures", o->no_pictures, "skip viewer.html, snapshots/ and fig3.png (no browser needed)");

@@ -51,7 +51,7 @@ PlanSetup prepare_plan(const PlanJob& job) {
   validate_request(request);
 
   setup.hand = job.hand.empty() ? default_hand() : load_hand(job.hand);
-  setup.object = make_object(job.object, "auto", job.chart_cache);
+  setup.object = make_object(job.object, job.chart, job.chart_cache);
   // The planner's own check sees the fitted wrapper only ("has no (u, v) chart"); the mesh knows
   // why it has none and what the user can supply instead.
   if (const auto* mesh = dynamic_cast<const MeshObject*>(setup.object.get()); mesh && !mesh->has_chart())

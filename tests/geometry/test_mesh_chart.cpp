@@ -175,10 +175,10 @@ TEST(MeshChart, MeshWithoutTextureCoordinatesHasNoChartToBuild) {
 }
 
 TEST(MeshChart, ChartSourceNames) {
-  for (ChartSource s : {ChartSource::automatic, ChartSource::texture, ChartSource::radial,
-                        ChartSource::parameterization, ChartSource::none})
+  for (ChartSource s : {ChartSource::automatic, ChartSource::texture, ChartSource::radial, ChartSource::spherical,
+                        ChartSource::parameterization, ChartSource::atlas, ChartSource::none})
     EXPECT_EQ(parse_chart_source(chart_source_name(s)), s);
-  EXPECT_THROW(parse_chart_source("spherical"), Error);
+  EXPECT_THROW(parse_chart_source("conformal"), Error);
 }
 
 }  // namespace

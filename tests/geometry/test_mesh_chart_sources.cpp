@@ -3,6 +3,8 @@
 // that says what to supply) for the others.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "strata/geometry/analytic_surfaces.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/mesh_atlas.hpp"
@@ -68,6 +70,59 @@ TEST_P(RadialChart, IsBijectiveRoundTripsAndUsesTheVertexDirections) {
 }
 
 INSTANTIATE_TEST_SUITE_P(StarShapedCgalMeshes, RadialChart, ::testing::Values("blobby.off", "ellipsoid.off"));
+
+// Spherical charts: genus-0 meshes that are not star-shaped (bunny00's ears, fandisk's CAD
+// part, armadillo's limbs) get a latitude/longitude chart of a spherical embedding.
+class SphericalChart : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(SphericalChart, IsBijectiveRoundTripsAndCoversTheSphere) {
+  const TriangleMesh mesh = load_mesh(mesh_path(GetParam()));
+  const MeshReport report = validate_mesh(mesh);
+  ASSERT_FALSE(radial_chart(mesh, report).ok) << "not a case for a spherical chart: it is star-shaped";
+  const ChartAttempt a = spherical_chart(mesh, report);
+  ASSERT_TRUE(a.ok) << a.reason;
+  ASSERT_TRUE(a.chart.has_value());
+  const MeshChart chart(a.corner_uv, a.domain, GetParam());  // checks bijectivity again, independently of the attempt
+  EXPECT_TRUE(chart.domain().v_periodic);
+  EXPECT_TRUE(chart.domain().u_poles);
+  expect_round_trips(mesh, chart, 4000, 5);
+  // Covered: a grid of (u, v) away from the pole caps (|latitude| < 80 deg) lands inside some uv
+  // triangle, and lifting it gives a point of that face.
+  int inside = 0, total = 0;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 80; ++j) {
+      const double u = (-80 + 160 * (i + 0.5) / 40) * kPi / 180, v = -kPi + 2 * kPi * (j + 0.5) / 80;
+      ++total;
+      if (chart.locate(u, v).uv_distance == 0) ++inside;
+    }
+  std::printf("[spherical] %-14s grid points inside the chart: %d of %d\n", GetParam(), inside, total);
+  EXPECT_EQ(inside, total);
+}
+
+INSTANTIATE_TEST_SUITE_P(GenusZeroCgalMeshes, SphericalChart, ::testing::Values("bunny00.off", "fandisk.off", "armadillo.off"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           return n.substr(0, n.find('.'));
+                         });
+
+TEST(SphericalChart, RefusesWhatItCannotMapWithAReason) {
+  // Open (mushroom), genus 3 (elephant): refused up front; cow: its legs squeeze the mean-value
+  // map below double precision, reported as such.
+  for (const auto& [name, expect] : {std::pair{"mushroom.off", "closed"}, std::pair{"elephant.off", "genus 0"},
+                                     std::pair{"cow.off", "folds"}}) {
+    const TriangleMesh mesh = load_mesh(mesh_path(name));
+    const ChartAttempt a = spherical_chart(mesh, validate_mesh(mesh));
+    EXPECT_FALSE(a.ok) << name;
+    EXPECT_NE(a.reason.find(expect), std::string::npos) << name << ": " << a.reason;
+  }
+  const TriangleMesh cow = load_mesh(mesh_path("cow.off"));
+  try {
+    choose_chart(cow, validate_mesh(cow), ChartSource::spherical, "cow.off");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("no spherical (u, v) chart"), std::string::npos) << e.what();
+  }
+}
 
 TEST(RadialChart, RefusesMeshesThatAreNotStarShaped) {
   const TriangleMesh cow = load_mesh(mesh_path("cow.off"));

@@ -99,7 +99,9 @@ ChartSource parse_chart_source(const std::string& name) {
   if (name == "parameterization" || name == "parameterisation") return ChartSource::parameterization;
   if (name == "atlas") return ChartSource::atlas;
   if (name == "none") return ChartSource::none;
-  throw Error("unknown chart source '" + name + "': expected auto, texture, radial, parameterization, atlas or none");
+  if (name == "spherical") return ChartSource::spherical;
+  throw Error("unknown chart source '" + name +
+              "': expected auto, texture, radial, spherical, parameterization, atlas or none");
 }
 
 const char* chart_source_name(ChartSource source) {
@@ -110,6 +112,7 @@ const char* chart_source_name(ChartSource source) {
     case ChartSource::parameterization: return "parameterization";
     case ChartSource::atlas: return "atlas";
     case ChartSource::none: return "none";
+    case ChartSource::spherical: return "spherical";
   }
   return "none";
 }

@@ -76,6 +76,14 @@ ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, Cha
     }
     if (request == ChartSource::radial) explicit_failure("radial");
   }
+  if (request == ChartSource::spherical) {
+    out.chart = try_build(spherical_chart(mesh, report), label, why);
+    if (out.chart) {
+      out.source = ChartSource::spherical;
+      return out;
+    }
+    explicit_failure("spherical");
+  }
   if (request == ChartSource::parameterization || request == ChartSource::automatic) {
     out.chart = try_build(cached_parameterization(mesh, report, cache_folder), label, why);
     if (out.chart) {

@@ -14,6 +14,7 @@
 
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/mesh_chart.hpp"
+#include "charts/latitude_longitude.hpp"
 
 namespace strata {
 
@@ -208,6 +209,16 @@ ChartAttempt radial_chart(const TriangleMesh& mesh, const MeshReport& report) {
   }
 
   // 3. Corner (u, v): latitude and longitude of each vertex direction.
+  std::vector<Vec3> directions(mesh.vertices.size());
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) directions[i] = mesh.vertices[i] - c;
+  ChartAttempt ll = latitude_longitude_chart(mesh, directions, "radial chart");
+  ll.centre = c;
+  return ll;
+}
+
+ChartAttempt latitude_longitude_chart(const TriangleMesh& mesh, const std::vector<Vec3>& directions,
+                                      const std::string& what) {
+  ChartAttempt out;
   struct Dir {
     double u = 0, v = 0;
     bool pole = false;
@@ -216,7 +227,7 @@ ChartAttempt radial_chart(const TriangleMesh& mesh, const MeshReport& report) {
   std::vector<Dir> dirs(mesh.vertices.size());
   for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
     Dir& q = dirs[i];
-    q.d = mesh.vertices[i] - c;
+    q.d = directions[i];
     const double rho = std::hypot(q.d.x(), q.d.y());
     q.u = std::atan2(q.d.z(), rho);
     q.v = std::atan2(q.d.y(), q.d.x());
@@ -260,7 +271,7 @@ ChartAttempt radial_chart(const TriangleMesh& mesh, const MeshReport& report) {
         }
       }
       if (best < 0 || (north ? best_gap <= 0 : best_gap >= 0)) {
-        out.reason = "radial chart: pole face " + std::to_string(f) + " is degenerate";
+        out.reason = what + ": pole face " + std::to_string(f) + " is degenerate";
         out.corner_uv.clear();
         return out;
       }
@@ -274,7 +285,7 @@ ChartAttempt radial_chart(const TriangleMesh& mesh, const MeshReport& report) {
     int ref = 0;
     while (ref < 3 && q[ref]->pole) ++ref;
     if (ref == 3) {
-      out.reason = "radial chart: face " + std::to_string(f) + " lies on the polar axis";
+      out.reason = what + ": face " + std::to_string(f) + " lies on the polar axis";
       out.corner_uv.clear();
       return out;
     }

@@ -18,9 +18,9 @@ class MeshAtlas;
 
 /// Where a mesh's (u, v) chart comes from. automatic: texture, else radial, else parameterization,
 /// else an atlas of several charts (MeshAtlas), else none.
-enum class ChartSource { automatic, texture, radial, parameterization, atlas, none };
+enum class ChartSource { automatic, texture, radial, parameterization, atlas, none, spherical };
 
-/// "auto", "texture", "radial", "parameterization", "atlas", "none" -> ChartSource; throws strata::Error otherwise.
+/// "auto", "texture", "radial", "spherical", "parameterization", "atlas", "none" -> ChartSource; throws strata::Error otherwise.
 ChartSource parse_chart_source(const std::string& name);
 /// The name parse_chart_source accepts.
 const char* chart_source_name(ChartSource source);
@@ -107,6 +107,10 @@ Vec3 volume_centroid(const TriangleMesh& mesh);
 /// strictly on its inner side (exact predicate) and every ray from the centre through a vertex meets the
 /// mesh once (Embree). Seam faces are unwrapped; pole faces are mapped as docs/mesh-charts.md describes.
 ChartAttempt radial_chart(const TriangleMesh& mesh, const MeshReport& report);
+/// Latitude/longitude of a spherical embedding (closed, manifold, genus 0, one component): the
+/// mesh minus one face mapped into the plane (mean value), inverse stereographic projection,
+/// Moebius centring (docs/mesh-charts.md, "Spherical charts"). Not checked for bijectivity here.
+ChartAttempt spherical_chart(const TriangleMesh& mesh, const MeshReport& report);
 
 /// Disk parameterisation of a closed, manifold genus-0 mesh (CGAL Surface_mesh_parameterization on a
 /// seam-cut mesh, mean-value coordinates onto a circle, Tutte barycentric mapping as fallback); domain [0, 1]^2.

@@ -28,6 +28,7 @@ struct PlanJob {
   double time_limit = PlanRequest{}.time_limit;
   std::string timing = "quintic";      ///< quintic | cubic
   std::string fit = "auto";            ///< auto (meshes only) | on | off
+  std::string chart = "auto";          ///< where a mesh's (u, v) come from (make_object's chart argument)
   std::string chart_cache;             ///< make_object's chart cache folder ("" : none)
 };
 
