@@ -566,7 +566,7 @@ GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& po
 std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int finger, const Pose& pose,
                                                   const std::vector<SurfaceSample>& contacts,
                                                   const std::vector<JointVec>& q, const std::vector<Pose>& poses,
-                                                  int help) {
+                                                  int help, const std::vector<int>* banned) {
   const std::size_t fi = static_cast<std::size_t>(finger);
   const JointVec q_now = q[fi];
   const int full = static_cast<int>(poses.size());  // no candidate has more room than this
@@ -662,6 +662,7 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
       if (!member(lazy[c], threshold)) continue;
       // A relocation must move the finger (not lift it and put it down where it was).
       if ((ctx.candidates[c].point - contacts[fi].point).norm() < ctx.min_relocation) continue;
+      if (banned && std::find(banned->begin(), banned->end(), static_cast<int>(c)) != banned->end()) continue;
       if (++tried > max_tries) break;
       if (pass.keep_relocatable) {
         if (relocatable[c] < 0) {
@@ -693,6 +694,7 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
       choice.target = ctx.candidates[c];
       choice.target.uv = paths[c].to;  // unwrapped
       choice.path = paths[c];
+      choice.candidate = static_cast<int>(c);
       // The caller compares the room with staying: report it exactly (rescore if it was capped).
       const Lazy& l = lazy[c];
       choice.room = (l.score.room < l.cap || l.cap >= full)

@@ -72,13 +72,15 @@ struct RelocationChoice {
   SurfaceSample target;
   RelocationPath path;
   int room = 0;
+  int candidate = -1;  ///< index into ctx.candidates
 };
 std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int finger, const Pose& pose,
                                                   const std::vector<SurfaceSample>& contacts,
                                                   const std::vector<JointVec>& q, const std::vector<Pose>& poses,
-                                                  int help = -1);
+                                                  int help = -1, const std::vector<int>* banned = nullptr);
 /// With help >= 0 the candidate must also make the grasp without finger `help` force closure
 /// (4-edge screen; the request's cone under keep_relocatable), so that finger `help` can be relocated next; the room
-/// condition is then relaxed to "can follow at least the next pose".
+/// condition is then relaxed to "can follow at least the next pose". Candidates listed in
+/// `banned` are never chosen (the gait search's backtracking, planner.cpp).
 
 }  // namespace strata::detail

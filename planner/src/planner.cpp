@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "initial_grasp.hpp"
@@ -212,6 +213,27 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
   int step_index = 0, stalls = 0;
   double min_eps = kInf;
   bool any_motion = r.angle != 0 || r.translation.norm() > 0;
+  // The gait search (docs/planner.md, "Gait search"): a checkpoint before every relocation phase
+  // that relocated a finger. When the motion gets stuck (in the keep-relocatable attempt), the
+  // latest checkpoint is restored and its phase runs again with its first choice banned; bounded
+  // and deterministic.
+  struct Checkpoint {
+    std::size_t segments = 0, relocations = 0;
+    Eigen::VectorXd x;
+    Mat3 R;
+    std::vector<JointVec> q;
+    double t = 0, remaining = 0, f = 0, min_eps = 0, min_margin = 0;
+    int step_index = 0;
+    std::vector<SurfaceSample> contacts;
+    std::map<int, std::vector<int>> banned;  // finger -> candidates the phase must not choose
+    std::pair<int, int> first{-1, -1};       // the phase's first relocation (finger, candidate)
+    int retries = 0;
+  };
+  std::vector<Checkpoint> checkpoints;
+  std::optional<Checkpoint> restored;  // the checkpoint whose phase runs next
+  int backtracks = 0;
+  std::string stuck;  // the message of the stuck state that got furthest
+  double stuck_remaining = 2;
   while (any_motion && remaining > 0) {
     const double f_try = std::min(f, remaining);
     const LocalStep step = make_local_step(r.axis, r.angle, r.translation, f_try);
@@ -231,22 +253,64 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
     // Step 6: a relocation phase (relocation.hpp).
     bool relocated = false;
     if (n > 3) {
+      Checkpoint cp = restored ? std::move(*restored) : Checkpoint{};
+      restored.reset();
+      cp.segments = plan.segments.size();
+      cp.relocations = plan.relocations.size();
+      cp.x = b.x;
+      cp.R = b.R;
+      cp.q = b.q;
+      cp.t = b.t;
+      cp.remaining = remaining;
+      cp.f = f;
+      cp.min_eps = min_eps;
+      cp.min_margin = min_margin;
+      cp.step_index = step_index;
+      cp.contacts = contacts;
       detail::RelocationPhase phase(ctx, plan, b, contacts, chk, detail::lookahead(r, b.pose(), f_try, remaining, detail::kLookahead),
-                                    step_index);
+                                    step_index, &cp.banned);
       relocated = phase.run();
       min_eps = std::min(min_eps, phase.min_epsilon());
       min_margin = std::min(min_margin, phase.min_margin());
+      if (relocated) {
+        cp.first = phase.chosen().front();
+        checkpoints.push_back(std::move(cp));
+      }
     }
     // The search budget is counted over every attempt (work: the ones before this one).
     if (static_cast<double>(work.queries + ctx.distance_queries.load()) > r.max_distance_queries)
-      throw Error("search budget exhausted: " + stuck_message(ctx, b, chk, remaining) + " (the planner used its " +
-                  std::to_string(static_cast<long>(r.max_distance_queries)) +
+      throw Error("search budget exhausted: " + (stuck.empty() ? stuck_message(ctx, b, chk, remaining) : stuck) +
+                  " (the planner used its " + std::to_string(static_cast<long>(r.max_distance_queries)) +
                   " distance queries; PlanRequest::max_distance_queries raises the budget)");
     // Relocation phases that do not let the step through are retried twice, then the step is halved.
     if (relocated && ++stalls <= 2) continue;
     stalls = 0;
     f /= 2;
-    if (f < f_min) throw GoalNotReachable(stuck_message(ctx, b, chk, remaining));
+    if (f >= f_min) continue;
+    // Stuck: back to the latest checkpoint with retries left, its phase's first choice banned.
+    if (remaining < stuck_remaining) stuck_remaining = remaining, stuck = stuck_message(ctx, b, chk, remaining);
+    // Only the second attempt searches: the greedy first one is cheap and plans the paper's task.
+    while (!checkpoints.empty() && checkpoints.back().retries >= detail::kMaxPhaseRetries) checkpoints.pop_back();
+    if (!ctx.keep_relocatable || checkpoints.empty() || backtracks >= detail::kMaxBacktracks) throw GoalNotReachable(stuck);
+    ++backtracks;
+    Checkpoint cp = std::move(checkpoints.back());
+    checkpoints.pop_back();
+    cp.banned[cp.first.first].push_back(cp.first.second);
+    ++cp.retries;
+    plan.segments.resize(cp.segments);
+    plan.relocations.resize(cp.relocations);
+    b.x = cp.x;
+    b.R = cp.R;
+    b.q = cp.q;
+    b.t = cp.t;
+    remaining = cp.remaining;
+    f = cp.f;
+    min_eps = cp.min_eps;
+    min_margin = cp.min_margin;
+    step_index = cp.step_index;
+    contacts = cp.contacts;
+    stalls = 0;
+    restored = std::move(cp);
   }
 
   plan.final_state = b.x;

@@ -13,9 +13,9 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 RelocationPhase::RelocationPhase(const PlannerContext& ctx, Plan& plan, PlanBuilder& builder,
                                  std::vector<SurfaceSample>& contacts, const StepCheck& check, std::vector<Pose> ahead,
-                                 int step_index)
+                                 int step_index, const std::map<int, std::vector<int>>* banned)
     : ctx_(ctx), plan_(plan), b_(builder), contacts_(contacts), check_(check), ahead_(std::move(ahead)),
-      step_index_(step_index), failing_(static_cast<std::size_t>(ctx.fingers), false) {
+      step_index_(step_index), failing_(static_cast<std::size_t>(ctx.fingers), false), banned_(banned) {
   for (const auto& fl : check_.failing) failing_[static_cast<std::size_t>(fl.second)] = true;
 }
 
@@ -59,10 +59,14 @@ bool RelocationPhase::relocate(int i, int help) {
   }
   const double eps = ctx_.epsilon(hold, r.cone_edges);
   if (eps < r.min_epsilon) return false;
-  const auto choice = choose_relocation(ctx_, i, b_.pose(), contacts_, b_.q, ahead_, help);
+  const std::vector<int>* banned = nullptr;
+  if (banned_)
+    if (const auto it = banned_->find(i); it != banned_->end()) banned = &it->second;
+  const auto choice = choose_relocation(ctx_, i, b_.pose(), contacts_, b_.q, ahead_, help, banned);
   if (!choice) return false;
   if (help < 0 && !failing_[fi] && 2 * room_here >= choice->room) return false;
   failing_[fi] = false;
+  chosen_.emplace_back(i, choice->candidate);
   Relocation rel;
   rel.finger = i;
   rel.before_step = step_index_;

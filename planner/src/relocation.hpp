@@ -2,6 +2,8 @@
 // Internal to the planner: Algorithm 1 step 6, one relocation phase before a local step that the
 // fingers cannot all follow. Each relocation is the paper's primitive: the moving-off flow z_i
 // 0 -> h, moving-on flows u_i, v_i at height h (one coordinate at a time), z_i h -> 0.
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "grasp_selection.hpp"
@@ -10,12 +12,19 @@
 
 namespace strata::detail {
 
+/// The gait search's bounds (planner.cpp): backtracks per planning attempt, and how often one
+/// checkpoint's phase runs again (each time with one more first choice banned).
+inline constexpr int kMaxBacktracks = 24;
+inline constexpr int kMaxPhaseRetries = 3;
+
 class RelocationPhase {
  public:
   /// A phase at the builder's current state, for the step that `check` found the fingers cannot
   /// follow; `ahead` are the poses the candidates' room is measured on.
+  /// `banned`: per finger, candidates this phase must not choose (the gait search's backtracking).
   RelocationPhase(const PlannerContext& ctx, Plan& plan, PlanBuilder& builder, std::vector<SurfaceSample>& contacts,
-                  const StepCheck& check, std::vector<Pose> ahead, int step_index);
+                  const StepCheck& check, std::vector<Pose> ahead, int step_index,
+                  const std::map<int, std::vector<int>>* banned = nullptr);
 
   /// The failing fingers first (earliest failure first), then the others; each is relocated only
   /// if the grasp holding the object without it is force closure, and (for the others) only if
@@ -26,6 +35,8 @@ class RelocationPhase {
   /// Smallest Ferrari-Canny epsilon of the hold grasps and joint margin of the paths so far.
   double min_epsilon() const { return min_epsilon_; }
   double min_margin() const { return min_margin_; }
+  /// The relocations made, in order: (finger, candidate index).
+  const std::vector<std::pair<int, int>>& chosen() const { return chosen_; }
 
  private:
   /// Relocates finger i (helping finger `help` if >= 0); false if not possible or not useful.
@@ -41,6 +52,8 @@ class RelocationPhase {
   std::vector<Pose> ahead_;
   int step_index_;
   std::vector<bool> failing_;
+  const std::map<int, std::vector<int>>* banned_;
+  std::vector<std::pair<int, int>> chosen_;
   double min_epsilon_ = std::numeric_limits<double>::infinity();
   double min_margin_ = std::numeric_limits<double>::infinity();
 };
