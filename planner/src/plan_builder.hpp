@@ -24,6 +24,25 @@ class PlanBuilder {
 
   Pose pose() const { return {x.head<3>(), R}; }
 
+  /// The plan so far and the builder's state, to come back to (the gait search, planner.cpp).
+  struct Snapshot {
+    std::size_t segments = 0, relocations = 0;
+    Eigen::VectorXd x;
+    Mat3 R = Mat3::Identity();
+    std::vector<JointVec> q;
+    double t = 0;
+  };
+  Snapshot snapshot() const { return {plan_.segments.size(), plan_.relocations.size(), x, R, q, t}; }
+  /// Drops what was added after `s` and returns to its state.
+  void restore(const Snapshot& s) {
+    plan_.segments.resize(s.segments);
+    plan_.relocations.resize(s.relocations);
+    x = s.x;
+    R = s.R;
+    q = s.q;
+    t = s.t;
+  }
+
   // Appends a flow of `coordinate` by delta; q_end are the joints at its end.
   // min_duration: a floor on the flow's duration (chart flows over a stretched chart).
   void add(int coordinate, double delta, const std::vector<int>& contacts, int step, int relocation,

@@ -218,11 +218,8 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
   // latest checkpoint is restored and its phase runs again with its first choice banned; bounded
   // and deterministic.
   struct Checkpoint {
-    std::size_t segments = 0, relocations = 0;
-    Eigen::VectorXd x;
-    Mat3 R;
-    std::vector<JointVec> q;
-    double t = 0, remaining = 0, f = 0, min_eps = 0, min_margin = 0;
+    PlanBuilder::Snapshot builder;
+    double remaining = 0, f = 0, min_eps = 0, min_margin = 0;
     int step_index = 0;
     std::vector<SurfaceSample> contacts;
     std::map<int, std::vector<int>> banned;  // finger -> candidates the phase must not choose
@@ -255,12 +252,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
     if (n > 3) {
       Checkpoint cp = restored ? std::move(*restored) : Checkpoint{};
       restored.reset();
-      cp.segments = plan.segments.size();
-      cp.relocations = plan.relocations.size();
-      cp.x = b.x;
-      cp.R = b.R;
-      cp.q = b.q;
-      cp.t = b.t;
+      cp.builder = b.snapshot();
       cp.remaining = remaining;
       cp.f = f;
       cp.min_eps = min_eps;
@@ -297,12 +289,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
     checkpoints.pop_back();
     cp.banned[cp.first.first].push_back(cp.first.second);
     ++cp.retries;
-    plan.segments.resize(cp.segments);
-    plan.relocations.resize(cp.relocations);
-    b.x = cp.x;
-    b.R = cp.R;
-    b.q = cp.q;
-    b.t = cp.t;
+    b.restore(cp.builder);
     remaining = cp.remaining;
     f = cp.f;
     min_eps = cp.min_eps;
