@@ -112,14 +112,17 @@ SmoothShell::SmoothShell(const TriangleMesh& mesh) : impl_(std::make_unique<Impl
     const Vec3 nrm = (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).normalized();
     for (int v : t) incident[v].push_back(nrm);
   }
+  // Real meshes fold (cow, armadillo): a vertex normal can be at >= 90 degrees to an incident
+  // face, where the shell map is not invertible. There the normal becomes the direction that
+  // maximises the smallest dot product with the incident face normals.
+  auto repair_fold = [&](int v, Vec3& n) {
+    if (used[v] && !incident[v].empty() && !(smooth_detail::min_dot(n, incident[v]) > kFoldDot))
+      n = smooth_detail::most_visible_direction(incident[v], n);
+  };
   for (int v = 0; v < nv; ++v) {
     const double len = m.normals[v].norm();
     if (len > 0) m.normals[v] /= len;
-    // Real meshes fold (cow, armadillo): the angle-weighted normal can be at >= 90 degrees
-    // to an incident face, where the shell map is not invertible. There the normal becomes
-    // the direction that maximises the smallest dot product with the incident face normals.
-    if (used[v] && !incident[v].empty() && !(smooth_detail::min_dot(m.normals[v], incident[v]) > kFoldDot))
-      m.normals[v] = smooth_detail::most_visible_direction(incident[v], m.normals[v]);
+    repair_fold(v, m.normals[v]);
     if (used[v] && !(m.normals[v].norm() > 0))
       throw Error("smooth shell: vertex " + std::to_string(v) +
                   " has no normal (its faces are degenerate or cancel out); repair the mesh or use closest mode");
@@ -130,9 +133,7 @@ SmoothShell::SmoothShell(const TriangleMesh& mesh) : impl_(std::make_unique<Impl
   // repaired where that folds as above. The surface normals stay for Lifted::normal.
   m.surface_normals = m.normals;
   m.normals = smooth_detail::smoothed_normals(mesh, m.surface_normals, smooth_detail::kFibreSmoothing * m.diagonal);
-  for (int v = 0; v < nv; ++v)
-    if (used[v] && !incident[v].empty() && !(smooth_detail::min_dot(m.normals[v], incident[v]) > kFoldDot))
-      m.normals[v] = smooth_detail::most_visible_direction(incident[v], m.normals[v]);
+  for (int v = 0; v < nv; ++v) repair_fold(v, m.normals[v]);
 
   m.frames.resize(nf);
   for (int f = 0; f < nf; ++f) {
@@ -212,20 +213,22 @@ Lifted SmoothShell::lift(int face, const Vec3& barycentric, double z) const {
 }
 
 Lifted SmoothShell::lift_far(int face, const Vec3& barycentric, double z) const {
-  Lifted out = lift(face, barycentric, 0.0);  // checks the arguments; the surface point and normal
   const Impl& m = *impl_;
+  if (face < 0 || face >= static_cast<int>(m.mesh.faces.size())) return lift(face, barycentric, z);  // throws
   const auto& t = m.mesh.faces[face];
   double start = 0;
-  for (int k = 0; k < 3; ++k) start += barycentric[k] * far_start(t[k]);
-  if (std::abs(z) <= start) return lift(face, barycentric, z);
+  for (int k = 0; k < 3; ++k) start += barycentric[k] * m.far_start[static_cast<std::size_t>(t[k])];
+  // One lift, at z or at the top (bottom) of the shell; lift checks the arguments.
+  const double s = std::clamp(z, -start, start);
+  Lifted out = lift(face, barycentric, s);
+  if (s == z) return out;
   // Above the shell: from its top (or bottom) on along the unit fibre direction, so that the
   // height stays close to the distance from the surface where the fibres diverge (and shrink).
-  const double s = z > 0 ? start : -start;
   Vec3 n = Vec3::Zero();
   for (int k = 0; k < 3; ++k) n += barycentric[k] * m.normals[static_cast<std::size_t>(t[k])];
   const double len = n.norm();
   const Vec3 dir = len > 0 ? Vec3(n / len) : out.normal;
-  out.point = lift(face, barycentric, s).point + (z - s) * dir;
+  out.point += (z - s) * dir;
   return out;
 }
 
