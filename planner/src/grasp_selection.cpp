@@ -275,14 +275,14 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
   // resolution, and where two samples are more than kMaxTipGap apart in space (a chart that
   // squeezes much surface into little (u, v), as disk parameterisations of closed meshes do)
   // the interval is halved until they are not, so that IK is checked densely in space; the
-  // largest |d tip| / |d(u, v)| seen is the leg's stretch. Keeps the path if it is feasible and
+  // largest |d tip| / |d(u, v)| seen between two IK samples is the leg's stretch profile. Keeps the path if it is feasible and
   // has more margin than the best so far.
   auto try_path = [&](const std::vector<Vec2>& corners) {
     std::vector<Vec3> tips;
     tips.reserve(static_cast<std::size_t>(2 * nz + 64));
     for (int k = 0; k < nz; ++k) tips.push_back(ctx.tip(finger, from, h * (k + 1) / nz));
-    std::vector<double> stretch(corners.size(), 0.0);
-    auto leg = [&](const Vec2& a, const Vec2& b, int n, double& leg_stretch) {
+    std::vector<std::vector<StretchSample>> stretch(corners.size());
+    auto leg = [&](const Vec2& a, const Vec2& b, int n, std::vector<StretchSample>& leg_stretch) {
       const double length = (b - a).norm();
       // |d tip| / |d(u, v)| over (t0, t1]: the chord's, refined by halving (lifts only, no IK)
       // while the chord is longer than kStretchGap, so that a stretch concentrated inside the
@@ -302,7 +302,7 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
           self(self, tm, t1, pm, p1, depth + 1);
           return;
         }
-        if (length > 0) leg_stretch = std::max(leg_stretch, stretch_of(stretch_of, t0, t1, p0, p1, 0));
+        if (length > 0) leg_stretch.push_back({t1, stretch_of(stretch_of, t0, t1, p0, p1, 0)});
         tips.push_back(p1);
       };
       for (int j = 1; j <= n; ++j) {

@@ -5,6 +5,7 @@
 #include <optional>
 #include <vector>
 
+#include "leg_timing.hpp"
 #include "planner_context.hpp"
 
 namespace strata::detail {
@@ -37,8 +38,9 @@ struct RelocationPath {
   /// each differing from the previous one in u or in v only: {corner, to} for the L-shaped
   /// paths, more for a staircase (surface-spread candidates, docs/planner.md).
   std::vector<Vec2> corners;
-  /// Per chart leg (to corners[k]): largest |d fingertip| / |d(u, v)| sampled (object frame).
-  std::vector<double> stretch;
+  /// Per chart leg (to corners[k]): |d fingertip| / |d(u, v)| sampled between consecutive IK
+  /// samples (object frame), the leg's timing (leg_timing.hpp).
+  std::vector<std::vector<StretchSample>> stretch;
 };
 
 /// Checks the relocation of finger from `from` to `to` at pose (object still), starting at q_start.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "leg_timing.hpp"
 #include "strata/planner/time_scaling.hpp"
 
 namespace strata::detail {
@@ -101,13 +102,12 @@ void RelocationPhase::append_flows(int i, const RelocationChoice& choice, int id
     return qs;
   };
   const int zc = finger_coordinate(i, 2);
-  // A chart leg lasts long enough for the fingertip's peak speed to stay below
-  // kMaxFreeTipSpeed at the leg's stretch (longer only on charts that squeeze the surface).
-  auto leg_floor = [&](double delta, double stretch) {
-    // 10 % below the cap: the stretch is sampled (chords <= kStretchGap), and high above a mesh
-    // the sampled value can miss some of it (cow.off at h = 0.2: 6.5 % measured).
-    return peak_rate(r.time_scaling) * std::abs(delta) * stretch / (kMaxFreeTipSpeed / 1.1);
-  };
+  // A chart leg lasts long enough for the fingertip's peak speed to stay below kMaxFreeTipSpeed
+  // at its stretch (longer only on charts that squeeze the surface), and is cut into several
+  // flows of its coordinate where that saves time (leg_timing.hpp). 10 % below the cap: the
+  // stretch is sampled (chords <= kStretchGap), and high above a mesh the sampled value can miss
+  // some of it (cow.off at h = 0.2: 6.5 % measured).
+  const LegTiming timing{r.time_scaling, r.chart_speed, kMaxFreeTipSpeed / 1.1, r.min_segment_duration};
   b_.add(zc, h, holding, -1, id, joints_at(from, h));
   // The chart legs (u then v, v then u, or a staircase): each moves one coordinate.
   Vec2 at = from;
@@ -115,7 +115,15 @@ void RelocationPhase::append_flows(int i, const RelocationChoice& choice, int id
     const Vec2& next = choice.path.corners[k];
     const int axis = next.x() != at.x() ? 0 : 1;
     const double d = (next - at)[axis];
-    b_.add(finger_coordinate(i, axis), d, holding, -1, id, joints_at(next, h), leg_floor(d, choice.path.stretch[k]));
+    double t = 0, moved = 0;
+    for (const LegPiece& piece : cut_leg(timing, d, choice.path.stretch[k])) {
+      const bool last = piece.t == 1.0;
+      const double dk = last ? d - moved : d * (piece.t - t);
+      b_.add(finger_coordinate(i, axis), dk, holding, -1, id, joints_at(last ? next : Vec2(at + (next - at) * piece.t), h),
+             piece.duration);
+      moved += dk;
+      t = piece.t;
+    }
     at = next;
   }
   std::vector<JointVec> q_down = b_.q;

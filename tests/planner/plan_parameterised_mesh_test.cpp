@@ -85,6 +85,26 @@ void expect_planned(const std::string& file, double angle_deg) {
 
 TEST(PlanParameterisedMesh, CowQuarterTurn) { expect_planned("cow.off", 90); }
 
+// The task on cow.off: 360 degrees about [1 1 1] (since the gait search). Its chart legs
+// are cut into flows timed by their own stretch: the plan lasted 7669 s when each leg was one
+// flow timed by its largest stretch (three legs of 1800-2400 s), 103 s now.
+TEST(PlanParameterisedMesh, CowFullTurn) {
+  expect_planned("cow.off", 360);
+  const Plan& p = mesh_task("cow.off", 360).plan;
+  EXPECT_LT(p.summary.duration, 300.0);
+  // Every flow of a cut leg is one input, and its pieces follow on without a jump.
+  int cut = 0;
+  for (std::size_t k = 0; k + 1 < p.segments.size(); ++k) {
+    const Segment &a = p.segments[k], &b = p.segments[k + 1];
+    if (a.coordinate == b.coordinate && a.relocation >= 0 && a.relocation == b.relocation &&
+        StateLayout::which_of_index(a.coordinate) != 2) {
+      ++cut;
+      EXPECT_EQ(b.start, a.start + a.delta);
+    }
+  }
+  EXPECT_GT(cut, 0);
+}
+
 // cow.off at 180 degrees and fandisk.off at 90 degrees are no longer planned since the fingers are
 // kept out of the object (stuck at 20.6 % and 79-82 %; docs/planner.md, "Known limitations").
 
