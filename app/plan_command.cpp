@@ -92,6 +92,8 @@ void add_plan_command(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
   cmd->add_option("--time-limit", o->job.time_limit, "seconds the planner may search before it gives up")->capture_default_str();
+  cmd->add_option("--max-samples", o->job.max_samples, "most samples trajectory.csv may hold (a longer plan is refused with the --dt that fits)")
+      ->capture_default_str();
   cmd->add_flag("--no-pictures", o->no_pictures, "skip viewer.html, snapshots/ and fig3.png (no browser needed)");
   CLI::Option* height = cmd->get_option("--height");
   cmd->callback([o, height] {

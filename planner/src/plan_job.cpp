@@ -13,6 +13,7 @@
 #include "strata/planner/object_scaling.hpp"
 #include "strata/planner/plan_io.hpp"
 #include "strata/planner/planner.hpp"
+#include "strata/planner/trajectory.hpp"
 
 namespace strata {
 namespace {
@@ -25,6 +26,12 @@ void check_vector(const Vec3& v, const char* option) {
   got << v.x() << ',' << v.y() << ',' << v.z();
   throw Error(std::string(option) + " expects X,Y,Z (three finite numbers of magnitude at most 1e18), got '" +
               got.str() + "'");
+}
+
+// x rounded up to three significant digits (a --dt to suggest that surely fits).
+double round_up(double x) {
+  const double unit = std::pow(10.0, std::floor(std::log10(x)) - 2);
+  return std::ceil(x / unit) * unit;
 }
 
 }  // namespace
@@ -46,6 +53,8 @@ PlanSetup prepare_plan(const PlanJob& job) {
   request.friction = job.friction;
   request.dt = job.dt;
   request.time_limit = job.time_limit;
+  if (!(job.max_samples >= 3)) throw Error("--max-samples must be a number >= 3");
+  setup.max_samples = job.max_samples;
   if (job.timing == "cubic") request.time_scaling = TimeScaling::cubic;
   else if (job.timing != "quintic") throw Error("--timing must be 'quintic' or 'cubic'");
   validate_request(request);
@@ -73,6 +82,26 @@ PlanRun run_plan(PlanSetup setup) {
   const PlanSetup& s = run.setup;
   run.plan = plan_manipulation(*s.object, s.hand, s.request);
   run.plan.object_spec = s.object_spec;
+  // A long plan on a squeezed chart sampled at 1 ms used to fill gigabytes of memory and disk.
+  const double duration = run.plan.duration();
+  if (const double samples = trajectory_sample_count(duration, s.request.dt); samples > s.max_samples) {
+    // Counts as integers where they are exact (a huge one as a double, never an overflowing cast).
+    auto whole = [](double x) {
+      std::ostringstream t;
+      t.precision(3);
+      if (x < 1e15) t << static_cast<long long>(x);
+      else t << x;
+      return t.str();
+    };
+    const double bytes = 950 * samples;  // a trajectory.csv row with four fingers
+    std::ostringstream m;
+    m.precision(3);
+    m << "the plan lasts " << duration << " s: trajectory.csv at dt " << s.request.dt << " s would hold "
+      << whole(samples) << " samples (about " << (bytes >= 1e9 ? bytes * 1e-9 : bytes * 1e-6)
+      << (bytes >= 1e9 ? " GB" : " MB") << "), more than --max-samples " << whole(s.max_samples)
+      << "; pass --dt " << round_up(duration / (s.max_samples - 2)) << " or more, or a larger --max-samples";
+    throw Error(m.str());
+  }
   const auto t0 = std::chrono::steady_clock::now();
   run.trajectory = realise(run.plan, *s.object, s.hand, s.request.dt);
   run.realise_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

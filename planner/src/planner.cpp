@@ -154,6 +154,13 @@ std::string stuck_message(const PlannerContext& ctx, const PlanBuilder& b, const
 struct CheckWork {
   long checks = 0, queries = 0;
   std::chrono::steady_clock::time_point deadline;  // PlanRequest::time_limit after the start
+  // For the time limit's message: the stuck state that got furthest over all attempts, and
+  // where the search was (whether any attempt found an initial grasp, the largest part of the
+  // motion planned).
+  std::string furthest;
+  double furthest_remaining = 2;
+  bool grasped = false;
+  double done = 0;
 };
 
 Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& request, detail::CandidateSource source,
@@ -194,6 +201,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
   // Step 1: initial grasp.
   detail::GraspChoice grasp = detail::initial_grasp(ctx, f_max);
   std::vector<SurfaceSample> contacts = grasp.contacts;
+  work.grasped = true;
 
   PlanBuilder b(plan, ctx);
   b.x = Eigen::VectorXd::Zero(StateLayout::dim_for(n));
@@ -242,6 +250,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
         b.add(flows[k].coordinate, flows[k].delta, everyone, step_index, -1, chk.q_after[k]);
       min_margin = std::min(min_margin, chk.min_margin);
       remaining = (f_try >= remaining) ? 0 : remaining - f_try;
+      work.done = std::max(work.done, 1 - remaining);
       ++step_index;
       stalls = 0;
       f = std::min(f_max, 2 * f);
@@ -281,6 +290,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
     if (f >= f_min) continue;
     // Stuck: back to the latest checkpoint with retries left, its phase's first choice banned.
     if (remaining < stuck_remaining) stuck_remaining = remaining, stuck = stuck_message(ctx, b, chk, remaining);
+    if (remaining < work.furthest_remaining) work.furthest_remaining = remaining, work.furthest = stuck;
     // Only the second attempt searches: the greedy first one is cheap and plans the paper's task.
     while (!checkpoints.empty() && checkpoints.back().retries >= detail::kMaxPhaseRetries) checkpoints.pop_back();
     if (!ctx.keep_relocatable || checkpoints.empty() || backtracks >= detail::kMaxBacktracks) throw GoalNotReachable(stuck);
@@ -341,13 +351,24 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
   const detail::CandidateSource first = detail::preferred_candidates(object.domain());
   Plan plan;
   try {
-    plan = plan_from(first);
-  } catch (const detail::CandidateFailure& e) {
     try {
-      plan = plan_from(detail::other_candidates(first));
-    } catch (const detail::CandidateFailure&) {
-      throw Error(e.what());
+      plan = plan_from(first);
+    } catch (const detail::CandidateFailure& e) {
+      try {
+        plan = plan_from(detail::other_candidates(first));
+      } catch (const detail::CandidateFailure&) {
+        throw Error(e.what());
+      }
     }
+  } catch (const detail::TimeLimitReached& e) {
+    // Where the search had got: the user can tell a goal nearly reached from one far off.
+    std::ostringstream m;
+    m.precision(3);
+    m << e.what();
+    if (!work.grasped) m << "; no initial grasp was found by then";
+    else if (!work.furthest.empty()) m << "; the search had got furthest here: " << work.furthest;
+    else m << "; " << 100 * work.done << "% of the motion was planned by then";
+    throw Error(m.str());
   }
   plan.summary.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - clock_start).count();
   plan.summary.collision_checks = work.checks;

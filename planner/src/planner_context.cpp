@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <sstream>
 
 #include <tbb/parallel_for.h>
 
@@ -11,6 +12,16 @@
 #include "strata/planner/grasp_quality.hpp"
 
 namespace strata::detail {
+namespace {
+
+std::string time_limit_message(double seconds) {
+  std::ostringstream m;
+  m << "planning stopped: the time limit of " << seconds
+    << " s was reached before the goal (PlanRequest::time_limit, strata plan --time-limit)";
+  return m.str();
+}
+
+}  // namespace
 
 CandidateSource preferred_candidates(const ChartDomain& domain) {
   return domain.u_poles && domain.v_periodic ? CandidateSource::chart_grid : CandidateSource::surface_spread;
@@ -176,8 +187,7 @@ FreeBall contact_ball(const Object& object, const Vec3& point) {
 bool PlannerContext::clears_object(int finger, const Pose& pose, const JointVec& q, const ClearanceRule& rule,
                                    const FreeBall& ball) const {
   if (std::chrono::steady_clock::now() > deadline)
-    throw Error("planning stopped: the time limit of " + std::to_string(request.time_limit) +
-                " s was reached before the goal (PlanRequest::time_limit, strata plan --time-limit)");
+    throw TimeLimitReached(time_limit_message(request.time_limit));
   const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
   const FingerClearance c = finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), rule, clearance_tolerance, ball);
   collision_checks.fetch_add(1, std::memory_order_relaxed);

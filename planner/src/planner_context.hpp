@@ -67,6 +67,11 @@ struct CandidateFailure : Error {
   using Error::Error;
 };
 
+/// Thrown when PlanRequest::time_limit runs out (plan_manipulation adds how far the search got).
+struct TimeLimitReached : Error {
+  using Error::Error;
+};
+
 /// Where the candidate contacts of steps 1 and 6 come from (docs/planner.md, "Candidates").
 enum class CandidateSource {
   chart_grid,      ///< a cell-centred grid over the (u, v) domain

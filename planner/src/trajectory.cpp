@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <sstream>
 
 #ifdef __linux__
 #include <sys/mman.h>
@@ -75,6 +76,11 @@ Trajectory& Trajectory::operator=(const Trajectory& o) {
   return *this;
 }
 
+double trajectory_sample_count(double duration, double dt) {
+  const double steps = std::floor(duration / dt + 1e-9);
+  return steps + 1 + (duration - steps * dt > 1e-12 ? 1 : 0);
+}
+
 Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, double dt) {
   if (!(dt > 0)) dt = plan.request.dt;
   require(std::isfinite(dt) && dt > 0, "sampling period dt must be a finite number > 0");
@@ -85,7 +91,11 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
   Trajectory traj;
   traj.dt = dt;
   const double steps = std::floor(T / dt + 1e-9);
-  require(steps < 5e7, "dt = " + std::to_string(dt) + " gives too many samples for a plan of " + std::to_string(T) + " s");
+  if (!(steps < 5e7)) {
+    std::ostringstream m;
+    m << "dt = " << dt << " s gives too many samples for a plan of " << T << " s (at most 5e7)";
+    throw Error(m.str());
+  }
   const std::size_t count = static_cast<std::size_t>(steps) + 1;
   std::vector<double> times(count);
   for (std::size_t k = 0; k < count; ++k) times[k] = static_cast<double>(k) * dt;

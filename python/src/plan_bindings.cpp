@@ -71,12 +71,13 @@ Vec3 to_vector(const py::handle& value, const std::string& option) {
 std::unique_ptr<PyPlan> plan(const std::string& object, const std::string& hand, const py::object& axis,
                              double angle_deg, const py::object& translate, std::optional<double> height,
                              double friction, double dt, double time_limit, const std::string& timing,
-                             const std::string& fit) {
+                             const std::string& fit, const std::string& chart, double max_samples) {
   PlanJob job;
   job.object = object, job.hand = hand, job.angle_deg = angle_deg, job.height = height;
   job.axis = to_vector(axis, "--axis");
   job.translation = to_vector(translate, "--translate");
   job.friction = friction, job.dt = dt, job.time_limit = time_limit, job.timing = timing, job.fit = fit;
+  job.chart = chart, job.max_samples = max_samples;
   auto result = std::make_unique<PyPlan>();
   {
     py::gil_scoped_release release;
@@ -129,7 +130,7 @@ written; unlike the command line, which stages its directory, a failure may leav
         "axis"_a = py::make_tuple(1.0, 1.0, 1.0), "angle_deg"_a = defaults.angle_deg,
         "translate"_a = py::make_tuple(0.0, 0.0, 0.0), "height"_a = py::none(), "friction"_a = defaults.friction,
         "dt"_a = defaults.dt, "time_limit"_a = defaults.time_limit, "timing"_a = defaults.timing,
-        "fit"_a = defaults.fit, R"doc(
+        "fit"_a = defaults.fit, "chart"_a = defaults.chart, "max_samples"_a = defaults.max_samples, R"doc(
 Plans a reorientation by finger relocation (the paper's Algorithm 1) and realises it; the
 keywords are the options of `strata plan`:
 
@@ -144,6 +145,8 @@ dt          sampling period of the trajectory (s)
 time_limit  seconds the planner may search before it gives up
 timing      "quintic" or "cubic" time scaling of every flow
 fit         "auto" (meshes only), "on" or "off": scale the object to the hand
+chart       where a mesh's (u, v) come from: "auto", "texture", "radial", "spherical", "parameterization"
+max_samples most samples the trajectory may hold; a longer plan is refused with the dt that fits
 
 The GIL is released while planning. Returns a strata.Plan. Raises strata.Error with the
 command line's message (which names the option, e.g. "--axis must not be the zero vector")

@@ -7,6 +7,7 @@
 #include "planner_fixture.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/planner/object_scaling.hpp"
+#include "strata/planner/plan_job.hpp"
 
 using namespace strata;
 using strata::test::test_hand;
@@ -61,6 +62,37 @@ TEST(PlanErrors, UnreachableGoalAndUntouchableObject) {
   Hand moved = test_hand();
   for (Finger& f : moved.fingers) f.base_position += Vec3(10, 0, 0);
   expect_error(PlanRequest{}, "cannot touch", moved);
+}
+
+// The wall-clock safety net: one line with the limit as given (not "0.001000"), no crash.
+TEST(PlanErrors, TimeLimitIsReported) {
+  PlanRequest r;
+  r.time_limit = 1e-3;
+  r.angle = 4 * std::numbers::pi;  // far more work than a millisecond
+  expect_error(r, "planning stopped: the time limit of 0.001 s was reached before the goal");
+}
+
+// A plan longer than --max-samples samples at dt is refused before it is realised, with a dt
+// that fits; that dt is then accepted.
+TEST(PlanErrors, TooManySamplesIsRefusedWithTheDtThatFits) {
+  PlanJob job;
+  job.angle_deg = 10;
+  job.max_samples = 100;
+  std::string message;
+  try {
+    run_plan(prepare_plan(job));
+    FAIL() << "expected strata::Error";
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("more than --max-samples 100; pass --dt "), std::string::npos) << message;
+  const std::size_t at = message.find("pass --dt ") + std::string("pass --dt ").size();
+  job.dt = std::stod(message.substr(at));
+  const PlanRun run = run_plan(prepare_plan(job));
+  EXPECT_LE(run.trajectory.samples.size(), 100u);
+  EXPECT_GE(run.trajectory.samples.size(), 90u);  // the suggested dt is not needlessly coarse
+  job.max_samples = 1;
+  EXPECT_THROW(prepare_plan(job), Error);
 }
 
 TEST(PlanErrors, ExplicitUnreachableContact) {

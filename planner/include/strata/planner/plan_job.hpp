@@ -26,6 +26,9 @@ struct PlanJob {
   double friction = PlanRequest{}.friction;
   double dt = PlanRequest{}.dt;
   double time_limit = PlanRequest{}.time_limit;
+  /// Most samples trajectory.csv may hold (about 950 bytes each with four fingers): a plan that
+  /// would need more at dt is refused with the dt that fits, before anything is realised.
+  double max_samples = 2e6;
   std::string timing = "quintic";      ///< quintic | cubic
   std::string fit = "auto";            ///< auto (meshes only) | on | off
   std::string chart = "auto";          ///< where a mesh's (u, v) come from (make_object's chart argument)
@@ -38,6 +41,7 @@ struct PlanSetup {
   Hand hand;
   std::unique_ptr<Object> object;  ///< fitted to the egg when the job asks for it
   std::string object_spec;         ///< the SPEC, a mesh file made absolute (plan.json's object_spec)
+  double max_samples = PlanJob{}.max_samples;  ///< PlanJob::max_samples
 };
 
 /// A planned and realised job.
@@ -55,7 +59,7 @@ bool is_analytic_spec(const std::string& spec);
 PlanSetup prepare_plan(const PlanJob& job);
 
 /// Plans (plan_manipulation) and realises (realise) a prepared job. Throws strata::Error for a
-/// goal the hand cannot reach.
+/// goal the hand cannot reach, and for a plan too long to sample at dt in max_samples.
 PlanRun run_plan(PlanSetup setup);
 
 /// Writes the run's plan.json, trajectory.csv, hand.json, and states.dat with states.gp (the gnuplot

@@ -54,6 +54,10 @@ struct Trajectory {
   void allocate(std::size_t count, int n);
 };
 
+/// How many samples realise() takes of a plan lasting `duration` at dt: t = 0, dt, 2 dt, ...
+/// up to the duration, and the end itself if it is not on that grid (a double: it may be huge).
+double trajectory_sample_count(double duration, double dt);
+
 /// Samples the plan every dt (dt <= 0: the request's dt) and solves the IK at each sample.
 /// Segments are realised in parallel from their stored start joints. Throws strata::Error
 /// if a target leaves the fingers' reach (a planner bug: the plan was checked).
