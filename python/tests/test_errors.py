@@ -93,6 +93,8 @@ def test_lift_without_chart(mesh_dir):
     (["--object", "teapot"], {"object": "teapot"}),
     (["--hand", "nowhere.json"], {"hand": "nowhere.json"}),
     (["--angle", "30", "--translate", "50,0,0"], {"angle_deg": 30, "translate": (50, 0, 0)}),
+    (["--angle", "30", "--max-samples", "100"], {"angle_deg": 30, "max_samples": 100}),
+    (["--angle", "30", "--chart", "texture"], {"angle_deg": 30, "chart": "texture"}),
 ])
 def test_bad_plans_have_cli_messages(strata_exe, tmp_path, cli_args, keywords):
     expected = cli_error(strata_exe, "plan", "--no-pictures", "--out", str(tmp_path / "run"), *cli_args, cwd=tmp_path)
