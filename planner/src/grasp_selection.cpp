@@ -275,8 +275,9 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
   // resolution, and where two samples are more than kMaxTipGap apart in space (a chart that
   // squeezes much surface into little (u, v), as disk parameterisations of closed meshes do)
   // the interval is halved until they are not, so that IK is checked densely in space; the
-  // largest |d tip| / |d(u, v)| seen between two IK samples is the leg's stretch profile. Keeps the path if it is feasible and
-  // has more margin than the best so far.
+  // largest |d tip| / |d(u, v)| between each two IK samples makes the leg's stretch profile
+  // (its timing, leg_timing.hpp). Keeps the path if it is feasible and has more margin than the
+  // best so far.
   auto try_path = [&](const std::vector<Vec2>& corners) {
     std::vector<Vec3> tips;
     tips.reserve(static_cast<std::size_t>(2 * nz + 64));
