@@ -13,6 +13,9 @@ class Egg final : public Surface {
  public:
   Egg();
   std::string name() const override { return "egg"; }
+  /// Convex: the meridian (r, z) = ((1 + u/pi) cos u, 1.5 sin u) has curvature >= 0.32 on
+  /// [-pi/2, pi/2] and r >= 0 (tests/geometry: convexity_test).
+  bool convex() const override { return true; }
   Vec3 evaluate(double u, double v) const override;
   SurfaceDerivatives derivatives(double u, double v) const override;
 
@@ -27,6 +30,7 @@ class Sphere final : public Surface {
   explicit Sphere(double radius = 1);
   std::string name() const override;
   double radius() const { return radius_; }
+  bool convex() const override { return true; }
   Vec3 evaluate(double u, double v) const override;
   SurfaceDerivatives derivatives(double u, double v) const override;
 
@@ -41,6 +45,7 @@ class Ellipsoid final : public Surface {
   /// Throws strata::Error unless all semi-axes are positive and finite.
   Ellipsoid(double a, double b, double c);
   std::string name() const override;
+  bool convex() const override { return true; }
   Vec3 evaluate(double u, double v) const override;
   SurfaceDerivatives derivatives(double u, double v) const override;
 

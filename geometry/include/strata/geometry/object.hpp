@@ -59,6 +59,12 @@ class Object {
 
   /// Where lift and project are inverse to each other (see Reach).
   virtual Reach reach(ProjectionMode mode = ProjectionMode::closest) const = 0;
+
+  /// True only if the solid is known to be convex: then every surface point c with outward
+  /// normal n bounds the closest-mode signed distance from below, d(p) >= n . (p - c), inside
+  /// and outside (the solid lies in the half-space n . (x - c) <= 0). Proven per class, never
+  /// guessed: false unless a subclass says so (docs/analytic-surfaces.md).
+  virtual bool convex() const { return false; }
 };
 
 /// Builds an object from a command-line SPEC: "egg", "sphere[:R]", "ellipsoid:A,B,C",

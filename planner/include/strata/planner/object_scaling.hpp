@@ -25,6 +25,8 @@ class ScaledObject : public Object {
                           ProjectionMode mode = ProjectionMode::closest) const override;
   Lifted lift(const SurfaceCoords& coords, ProjectionMode mode = ProjectionMode::closest) const override;
   Reach reach(ProjectionMode mode = ProjectionMode::closest) const override;
+  /// A positive scaling and a translation keep a convex solid convex.
+  bool convex() const override { return inner_->convex(); }
 
   double scale() const { return scale_; }
   const Vec3& center() const { return center_; }
