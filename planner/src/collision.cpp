@@ -9,19 +9,67 @@
 namespace strata {
 
 FreeBall tangent_ball(const Object& object, const Vec3& c, double a0, double tolerance) {
-  const Vec3 n = object.project(c, ProjectionMode::closest).normal;
+  const Projection at = object.project(c, ProjectionMode::closest);
+  const Vec3 n = at.normal;
   if (!n.allFinite() || !(a0 > 0)) return {};
   double a = a0;
   for (int k = 0; k < 12; ++k, a *= 0.5) {
     const Vec3 centre = c + a * n;
     const double d = object.project(centre, ProjectionMode::closest).coords.z;
-    if (d >= a - tolerance) return {centre, d};
+    if (d >= a - tolerance) return {centre, d, at.point, n};
   }
   return {};
 }
 
+namespace {
+
+/// Lines alpha_k + beta_k t (plane bound minus threshold along an interval, t in [0, 1]):
+/// true if their upper envelope, convex and piecewise linear, stays >= need on [0, 1]. Its
+/// minimum is at an end or where two lines cross.
+bool envelope_at_least(const double* alpha, const double* beta, int count, double need) {
+  // Fast path: one line above need at both ends.
+  for (int k = 0; k < count; ++k)
+    if (alpha[k] >= need && alpha[k] + beta[k] >= need) return true;
+  auto g = [&](double t) {
+    double m = -std::numeric_limits<double>::infinity();
+    for (int k = 0; k < count; ++k) m = std::max(m, alpha[k] + beta[k] * t);
+    return m;
+  };
+  if (count < 2 || !(g(0) >= need) || !(g(1) >= need)) return false;
+  for (int k = 0; k < count; ++k)
+    for (int l = k + 1; l < count; ++l) {
+      const double db = beta[k] - beta[l];
+      if (db == 0) continue;
+      const double t = (alpha[l] - alpha[k]) / db;
+      if (t > 0 && t < 1 && !(g(t) >= need)) return false;
+    }
+  return true;
+}
+
+/// Adds the lines of `planes` over [a, b] with thresholds ta, tb to alpha/beta.
+void add_lines(const SupportPlanes& planes, const Vec3& a, const Vec3& b, double ta, double tb, double* alpha,
+               double* beta, int& count) {
+  const Vec3 ab = b - a;
+  for (int k = 0; k < planes.count; ++k) {
+    const Vec3& n = planes.normal[static_cast<std::size_t>(k)];
+    alpha[count] = n.dot(a) - planes.offset[static_cast<std::size_t>(k)] - ta;
+    beta[count] = n.dot(ab) - (tb - ta);
+    ++count;
+  }
+}
+
+}  // namespace
+
+bool planes_certify(const SupportPlanes& planes, const Vec3& a, const Vec3& b, double threshold_a, double threshold_b,
+                    double tolerance) {
+  double alpha[SupportPlanes::kMax], beta[SupportPlanes::kMax];
+  int count = 0;
+  add_lines(planes, a, b, threshold_a, threshold_b, alpha, beta, count);
+  return count > 0 && envelope_at_least(alpha, beta, count, -tolerance + kPlaneMarginFraction * tolerance);
+}
+
 SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Vec3& b, double threshold_a,
-                                   double threshold_b, double tolerance, const FreeBall& ball) {
+                                   double threshold_b, double tolerance, const FreeBall& ball, SupportPlanes* planes) {
   require(tolerance > 0 && std::isfinite(tolerance), "segment_clearance: tolerance must be finite and > 0");
   SegmentClearance out;
   const double length = (b - a).norm();
@@ -35,6 +83,15 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
     double d = std::numeric_limits<double>::quiet_NaN();
     Projection foot;
   };
+  // Plane certificates (convex objects only): the planes given, the contact's tangent plane, and
+  // the tangent plane at each evaluated node (its foot point's).
+  const bool use_planes = planes != nullptr && object.convex();
+  SupportPlanes given;
+  if (use_planes) {
+    given = *planes;
+    if (given.count >= SupportPlanes::kMax) given.count = SupportPlanes::kMax - 1;
+    given.add(ball.foot, ball.normal);
+  }
   constexpr int kMaxNodes = 96;
   Node nodes[kMaxNodes];
   int count = 0;
@@ -57,6 +114,38 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
     }
     return true;
   };
+  // True if the planes certify the interval [lo, hi]: every point at >= threshold - tolerance + margin.
+  auto planes_clear = [&](int lo, int hi) {
+    double alpha[SupportPlanes::kMax + 2], beta[SupportPlanes::kMax + 2];
+    int lines = 0;
+    const double t0 = nodes[lo].t, t1 = nodes[hi].t;
+    const Vec3 p0 = point(t0), p1 = point(t1);
+    const double h0 = threshold(t0), h1 = threshold(t1);
+    add_lines(given, p0, p1, h0, h1, alpha, beta, lines);
+    for (const int k : {lo, hi}) {
+      const Node& nd = nodes[k];
+      if (std::isnan(nd.d) || !nd.foot.normal.allFinite() || !nd.foot.point.allFinite()) continue;
+      const double offset = nd.foot.normal.dot(nd.foot.point);
+      alpha[lines] = nd.foot.normal.dot(p0) - offset - h0;
+      beta[lines] = nd.foot.normal.dot(p1 - p0) - (h1 - h0);
+      ++lines;
+    }
+    return lines > 0 && envelope_at_least(alpha, beta, lines, -tolerance + kPlaneMarginFraction * tolerance);
+  };
+  // The tangent planes at the evaluated ends and at the closest evaluated node (read only).
+  auto finish = [&]() -> SegmentClearance {
+    SupportPlanes* feet = use_planes ? planes : nullptr;
+    if (feet == nullptr) return out;
+    int closest = -1;
+    for (int k = 0; k < count; ++k)
+      if (!std::isnan(nodes[k].d) && (closest < 0 || nodes[k].d < nodes[closest].d)) closest = k;
+    if (closest < 0) return out;
+    feet->count = 0;
+    for (int k : {0, 1})
+      if (!std::isnan(nodes[k].d)) feet->add(nodes[k].foot.point, nodes[k].foot.normal);
+    if (closest > 1) feet->add(nodes[closest].foot.point, nodes[closest].foot.normal);
+    return out;
+  };
   // Intervals between two nodes, depth first from a (deterministic).
   struct Interval {
     int lo, hi;
@@ -78,19 +167,24 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
     const Vec3 m = point(0.5 * (t0 + t1));
     const double to_box = (m - m.cwiseMax(box.lo).cwiseMin(box.hi)).norm();
     if (to_box - 0.5 * span >= worst - tolerance) continue;
-    if (!evaluate(iv.lo, iv.hi) || !evaluate(iv.hi, iv.lo)) return out;
+    // A plane certificate passes only intervals without a failing point, so skipping them
+    // leaves the evaluations of all other intervals (points and seeds) and the verdict as they were.
+    if (use_planes && planes_clear(iv.lo, iv.hi)) continue;
+    const bool fresh = std::isnan(nodes[iv.lo].d) || std::isnan(nodes[iv.hi].d);
+    if (!evaluate(iv.lo, iv.hi) || !evaluate(iv.hi, iv.lo)) return finish();
     // Every point p of the interval has d(p) >= max(d0 - |p - p0|, d1 - |p - p1|) >= (d0 + d1 - span) / 2.
     const double d0 = nodes[iv.lo].d, d1 = nodes[iv.hi].d;
     if (0.5 * (d0 + d1 - span) >= worst - tolerance) continue;
+    if (use_planes && fresh && planes_clear(iv.lo, iv.hi)) continue;
     // Small enough: every point is within span / 2 <= tolerance of an end, at >= threshold - 2 tolerance.
     if (0.5 * span <= tolerance || count >= kMaxNodes || top + 2 > kMaxNodes) continue;
     const int mid = count++;
     nodes[mid].t = 0.5 * (t0 + t1);
-    if (!evaluate(mid, d0 <= d1 ? iv.lo : iv.hi)) return out;
+    if (!evaluate(mid, d0 <= d1 ? iv.lo : iv.hi)) return finish();
     stack[top++] = {mid, iv.hi};
     stack[top++] = {iv.lo, mid};
   }
-  return out;
+  return finish();
 }
 
 ClearanceRule moved_between(const FingerLinks& before, const Vec3& p0, const Mat3& R0, const FingerLinks& after,
@@ -103,14 +197,20 @@ ClearanceRule moved_between(const FingerLinks& before, const Vec3& p0, const Mat
 
 FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3& R, const Finger& finger,
                                  const FingerLinks& links, const ClearanceRule& rule, double tolerance,
-                                 const FreeBall& ball) {
+                                 const FreeBall& ball, FingerPlanes* planes) {
   FingerClearance out;
+  if (planes != nullptr && !object.convex()) planes = nullptr;
   const Vec3 tip = R.transpose() * (links.points[3] - p);
   if (rule.tip_gap >= 0) {
-    const double d = object.project(tip, ProjectionMode::closest).coords.z;
-    ++out.evaluations;
     // Plus its own move since the previous sample: the way there stays at >= tip_gap too.
-    if (d < finger.tip_radius + rule.tip_gap + rule.moved[3] - tolerance) return {false, 3, d, tip, out.evaluations};
+    const double need = finger.tip_radius + rule.tip_gap + rule.moved[3];
+    if (planes == nullptr || !planes_certify(planes->part[3], tip, tip, need, need, tolerance)) {
+      const Projection foot = object.project(tip, ProjectionMode::closest);
+      const double d = foot.coords.z;
+      ++out.evaluations;
+      if (planes != nullptr) planes->part[3].count = 0, planes->part[3].add(foot.point, foot.normal);
+      if (d < need - tolerance) return {false, 3, d, tip, out.evaluations};
+    }
   }
   // Chain distance of each chain point from the fingertip centre, and its threshold.
   const double from_tip[4] = {finger.l0 + finger.l1 + finger.l2, finger.l1 + finger.l2, finger.l2, 0.0};
@@ -119,9 +219,16 @@ FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3
   for (int link = 2; link >= 0; --link) {
     const std::size_t a = static_cast<std::size_t>(link), b = a + 1;
     if (from_tip[a] <= from_tip[b]) continue;  // no length (l0 = 0)
-    const SegmentClearance c = segment_clearance(object, R.transpose() * (links.points[b] - p),
-                                                 R.transpose() * (links.points[a] - p), threshold(b), threshold(a),
-                                                 tolerance, ball);
+    const Vec3 from = R.transpose() * (links.points[b] - p), to = R.transpose() * (links.points[a] - p);
+    SupportPlanes* own = planes != nullptr ? &planes->part[a] : nullptr;
+    if (own != nullptr) {
+      // Its own planes (kept from its latest exact check) and the contact's tangent plane.
+      SupportPlanes use = *own;
+      if (use.count >= SupportPlanes::kMax) use.count = SupportPlanes::kMax - 1;
+      use.add(ball.foot, ball.normal);
+      if (planes_certify(use, from, to, threshold(b), threshold(a), tolerance)) continue;
+    }
+    const SegmentClearance c = segment_clearance(object, from, to, threshold(b), threshold(a), tolerance, ball, own);
     out.evaluations += c.evaluations;
     if (!c.clear) return {false, link, c.distance, c.point, out.evaluations};
   }

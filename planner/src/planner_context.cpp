@@ -81,6 +81,7 @@ std::vector<SurfaceSample> surface_spread_samples(const Object& object, int coun
 
 PlannerContext::PlannerContext(const Object& o, const Hand& h, const PlanRequest& r, CandidateSource source)
     : object(o), hand(h), request(r), fingers(h.size()), candidate_source(source) {
+  convex_ = o.convex();
   domain = o.domain();
   const Box3 b = o.bounds();
   torque_scale = 0.5 * (b.hi - b.lo).maxCoeff();
@@ -174,23 +175,28 @@ FreeBall contact_ball(const Object& object, const Vec3& point) {
 }
 
 bool PlannerContext::clears_object(int finger, const Pose& pose, const JointVec& q, const ClearanceRule& rule,
-                                   const FreeBall& ball) const {
+                                   const FreeBall& ball, FingerPlanes* planes) const {
   if (std::chrono::steady_clock::now() > deadline)
     throw Error("planning stopped: the time limit of " + std::to_string(request.time_limit) +
                 " s was reached before the goal (PlanRequest::time_limit, strata plan --time-limit)");
   const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
-  const FingerClearance c = finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), rule, clearance_tolerance, ball);
+  // Without planes from earlier checks, a check still uses those of its own evaluations.
+  FingerPlanes fresh;
+  if (convex_ && planes == nullptr) planes = &fresh;
+  if (!convex_) planes = nullptr;
+  const FingerClearance c =
+      finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), rule, clearance_tolerance, ball, planes);
   collision_checks.fetch_add(1, std::memory_order_relaxed);
   distance_queries.fetch_add(c.evaluations, std::memory_order_relaxed);
   return c.clear;
 }
 
 bool PlannerContext::holds_clear(int finger, const Pose& before, const JointVec& q_before, const Pose& pose,
-                                 const JointVec& q, double budget, const FreeBall& ball) const {
+                                 const JointVec& q, double budget, const FreeBall& ball, FingerPlanes* planes) const {
   const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
   ClearanceRule rule = moved_between(finger_links(f, q_before), before.p, before.R, finger_links(f, q), pose.p, pose.R);
   rule.spread = budget;
-  return clears_object(finger, pose, q, rule, ball);
+  return clears_object(finger, pose, q, rule, ball, planes);
 }
 
 bool PlannerContext::clears_finger(int i, const JointVec& q_i, int j, const JointVec& q_j, double motion) const {

@@ -124,12 +124,15 @@ class PlannerContext {
   double finger_gap = 0;           ///< fingers stay this far apart at planning samples: kFingerGap * diagonal
   /// True if finger i at joints q (object at pose) clears the object by `rule` (finger_clearance).
   /// `ball`: a free ball (object frame) that certifies links near the fingertip cheaply.
+  /// `planes`: on a convex object, the supporting planes of this finger's previous check in the
+  /// same sequence (renewed here; FingerPlanes); without, the check starts from none. Either
+  /// way the verdict is the exact check's, and the work is deterministic.
   bool clears_object(int finger, const Pose& pose, const JointVec& q, const ClearanceRule& rule,
-                     const FreeBall& ball = {}) const;
+                     const FreeBall& ball = {}, FingerPlanes* planes = nullptr) const;
   /// The same for a contact finger carried by the object from (before, q_before) to (pose, q), with
   /// an extra widening of budget * (chain distance from the fingertip) (ClearanceTracker).
   bool holds_clear(int finger, const Pose& before, const JointVec& q_before, const Pose& pose, const JointVec& q,
-                   double budget, const FreeBall& ball = {}) const;
+                   double budget, const FreeBall& ball = {}, FingerPlanes* planes = nullptr) const;
   /// Work of the collision checks so far (PlanSummary::collision_checks, distance_queries).
   mutable std::atomic<long> collision_checks{0}, distance_queries{0};
   /// When the planner gives up (PlanRequest::time_limit from the start of plan_manipulation);
@@ -139,6 +142,8 @@ class PlannerContext {
   bool clears_finger(int i, const JointVec& q_i, int j, const JointVec& q_j, double motion) const;
 
  private:
+  /// Set if object.convex(): the checks certify with supporting planes (FingerPlanes).
+  bool convex_ = false;
   mutable std::mutex epsilon_mutex_;
   mutable std::map<std::vector<double>, double> epsilon_cache_;
 };
@@ -167,7 +172,7 @@ class ClearanceTracker {
     // The wider check is worth trying only while it tends to pass: after a failure the next
     // kBudgetRest poses are checked as they are.
     if (rest_ == 0) {
-      if (ctx_.holds_clear(finger_, before, q_before, pose, q, kClearanceBudget, ball_)) {
+      if (ctx_.holds_clear(finger_, before, q_before, pose, q, kClearanceBudget, ball_, &planes_)) {
         budget_ = kClearanceBudget;
         return true;
       }
@@ -176,7 +181,7 @@ class ClearanceTracker {
       --rest_;
     }
     budget_ = 0;
-    return ctx_.holds_clear(finger_, before, q_before, pose, q, 0.0, ball_);
+    return ctx_.holds_clear(finger_, before, q_before, pose, q, 0.0, ball_, &planes_);
   }
 
  private:
@@ -185,6 +190,7 @@ class ClearanceTracker {
   FreeBall ball_;
   double budget_ = 0;
   int rest_ = 0;
+  FingerPlanes planes_;  ///< carried from one check of this sequence to the next (convex objects)
 };
 
 /// Result of following one finger along a sequence of targets.

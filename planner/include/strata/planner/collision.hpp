@@ -29,12 +29,47 @@ struct SegmentClearance {
 struct FreeBall {
   Vec3 centre = Vec3::Zero();
   double radius = -1;  ///< < 0: no ball
+  /// The closest-mode foot point and outward normal of the contact the ball sits on (tangent_ball):
+  /// on a convex object its tangent plane bounds the distance too (SupportPlanes). Not finite: none.
+  Vec3 foot = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec3 normal = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());
 };
 
 /// The largest ball of radius a <= a0 (a0, a0/2, ...) that sits on the surface point c along the
 /// object's closest-mode normal there and is free of the object to within tolerance: centre
 /// c + a n, radius the object's distance from it (>= a - tolerance). radius < 0 if none is found.
 FreeBall tangent_ball(const Object& object, const Vec3& c, double a0, double tolerance);
+
+/// Supporting half-spaces of a convex object (Object::convex()), taken from earlier exact
+/// closest-mode queries: the tangent plane at a foot point c with outward normal n has the solid
+/// in n . x <= n . c, so every point p (inside or outside) is at signed distance
+/// >= n . p - n . c (docs/planner.md, "Collision checks"). A cheap lower bound that carries
+/// the exact queries of one checked pose to the next: the links move little between samples.
+struct SupportPlanes {
+  static constexpr int kMax = 4;
+  std::array<Vec3, kMax> normal{};
+  std::array<double, kMax> offset{};  ///< n . c
+  int count = 0;
+  void add(const Vec3& foot, const Vec3& n) {
+    if (count >= kMax || !foot.allFinite() || !n.allFinite()) return;
+    normal[static_cast<std::size_t>(count)] = n;
+    offset[static_cast<std::size_t>(count)] = n.dot(foot);
+    ++count;
+  }
+};
+
+/// Numerical margin of every plane certificate, as a fraction of the segment_clearance
+/// tolerance (1e-4 of the diagonal): it covers the rounding of the exact distances
+/// (~1e-15 of the object's size) and of the planes' own evaluation, so that a certified
+/// segment is one whose every exactly evaluated point also passes (tests/planner/collision_test).
+inline constexpr double kPlaneMarginFraction = 1e-6;
+
+/// True if `planes` prove that every point of [a, b] is at signed distance >=
+/// threshold - tolerance + kPlaneMarginFraction * tolerance (threshold affine from threshold_a
+/// at a to threshold_b at b). Exact minimum of the piecewise-linear convex bound
+/// max_k (n_k . p(t) - o_k) - threshold(t) over t in [0, 1]. Sound only on a convex object.
+bool planes_certify(const SupportPlanes& planes, const Vec3& a, const Vec3& b, double threshold_a, double threshold_b,
+                    double tolerance);
 
 /// Decides whether the segment [a, b] (object frame) stays at signed distance >= threshold from
 /// the object, to within tolerance (> 0): bisection on intervals, an interval of half-length l
@@ -43,8 +78,16 @@ FreeBall tangent_ball(const Object& object, const Vec3& c, double a0, double tol
 /// planner widens it away from a fingertip to cover the motion between two checked samples).
 /// With a free `ball`, an interval is also certified when the ball's bound radius - |p - centre|
 /// clears the threshold at both its ends (bound minus threshold is concave along the segment).
+/// `planes` (optional, used only if object.convex()): supporting planes known before the call.
+/// They, the ball's tangent plane (FreeBall::foot, normal) and the tangent plane at every node
+/// evaluated so far certify an interval when planes_certify would (before and after its ends are
+/// evaluated). On return `planes` holds the planes at the evaluated ends and at the closest
+/// evaluated node (unchanged if nothing was evaluated). Same verdict as without planes: a
+/// certified interval holds no point the exact test fails, and every other interval is
+/// evaluated at the same points from the same seeds; fewer evaluations.
 SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Vec3& b, double threshold_a,
-                                   double threshold_b, double tolerance, const FreeBall& ball = {});
+                                   double threshold_b, double tolerance, const FreeBall& ball = {},
+                                   SupportPlanes* planes = nullptr);
 
 /// The same with one threshold along the whole segment.
 inline SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Vec3& b, double threshold,
@@ -82,9 +125,18 @@ ClearanceRule moved_between(const FingerLinks& before, const Vec3& p0, const Mat
 
 /// Checks finger's links (palm frame, object at pose p + R x) against the object by `rule`, each
 /// segment to within `tolerance` (segment_clearance).
+/// Supporting planes kept per finger between checks: [0..2] the links, [3] the fingertip.
+struct FingerPlanes {
+  std::array<SupportPlanes, 4> part{};
+};
+
+/// `planes` (optional, used only if object.convex()): each part is first tried with
+/// planes_certify on its own planes and the ball's tangent plane; where that fails it is decided
+/// by segment_clearance with them (the fingertip by one exact query), which renews its planes.
+/// Same verdict, link, distance and point as without planes; fewer evaluations.
 FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3& R, const Finger& finger,
                                  const FingerLinks& links, const ClearanceRule& rule, double tolerance,
-                                 const FreeBall& ball = {});
+                                 const FreeBall& ball = {}, FingerPlanes* planes = nullptr);
 
 /// Smallest distance between segments [a0, a1] and [b0, b1] (exact closed form, Ericson 5.1.9).
 double segment_distance(const Vec3& a0, const Vec3& a1, const Vec3& b0, const Vec3& b1);
