@@ -120,15 +120,29 @@ Eigen::MatrixXd contact_wrenches(const std::vector<GraspContact>& contacts, cons
   return W;
 }
 
-double ferrari_canny_epsilon(const std::vector<GraspContact>& contacts, const Vec3& center,
-                             const GraspQualityOptions& options) {
-  const Eigen::MatrixXd W = contact_wrenches(contacts, center, options);
-  if (W.cols() < 7) return 0;  // a 6-D hull with the origin inside needs >= 7 points
-  if (!options.merged_hull && separating_direction(W)) return 0;
+namespace {
+
+// The cheap tests of ferrari_canny_epsilon that prove epsilon = 0 without a hull.
+bool zero_without_hull(const Eigen::MatrixXd& W, const GraspQualityOptions& options) {
+  if (W.cols() < 7) return true;  // a 6-D hull with the origin inside needs >= 7 points
+  if (!options.merged_hull && separating_direction(W)) return true;
   // Flat wrench sets (rank < 6) cannot contain the origin in their interior. The scale
   // of the wrenches is about 1, so an absolute threshold is meaningful.
   Eigen::JacobiSVD<Eigen::MatrixXd> svd(W);
-  if (svd.singularValues()(5) < 1e-9) return 0;
+  return svd.singularValues()(5) < 1e-9;
+}
+
+}  // namespace
+
+bool epsilon_is_zero_without_hull(const std::vector<GraspContact>& contacts, const Vec3& center,
+                                  const GraspQualityOptions& options) {
+  return zero_without_hull(contact_wrenches(contacts, center, options), options);
+}
+
+double ferrari_canny_epsilon(const std::vector<GraspContact>& contacts, const Vec3& center,
+                             const GraspQualityOptions& options) {
+  const Eigen::MatrixXd W = contact_wrenches(contacts, center, options);
+  if (zero_without_hull(W, options)) return 0;
 
   // Fast path: qhull without pre-merging ('Q0'), about 3x faster than the default 6-D
   // exact pre-merges ('Qx'). Unmerged hulls may go wrong on nearly degenerate input, so the

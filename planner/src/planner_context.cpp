@@ -124,13 +124,30 @@ Vec3 PlannerContext::tip(int finger, const Vec2& uv, double z) const {
   return object.lift(c, ProjectionMode::smooth).point;
 }
 
-double PlannerContext::epsilon(const std::vector<SurfaceSample>& contacts, int edges) const {
+namespace {
+
+std::vector<double> epsilon_key(const std::vector<SurfaceSample>& contacts, int edges) {
   // A contact is fully determined by its (u, v) (the same (u, v) always lifts to the same
   // point and normal), so the key is exact; the order of the contacts is part of it.
   std::vector<double> key;
   key.reserve(1 + 2 * contacts.size());
   key.push_back(edges);
   for (const auto& s : contacts) key.push_back(s.uv.x()), key.push_back(s.uv.y());
+  return key;
+}
+
+}  // namespace
+
+GraspQualityOptions PlannerContext::epsilon_options(int edges) const {
+  GraspQualityOptions opt;
+  opt.friction = request.friction;
+  opt.cone_edges = edges;
+  opt.torque_scale = torque_scale;
+  return opt;
+}
+
+double PlannerContext::epsilon(const std::vector<SurfaceSample>& contacts, int edges) const {
+  std::vector<double> key = epsilon_key(contacts, edges);
   {
     const std::lock_guard<std::mutex> lock(epsilon_mutex_);
     const auto it = epsilon_cache_.find(key);
@@ -139,17 +156,40 @@ double PlannerContext::epsilon(const std::vector<SurfaceSample>& contacts, int e
   std::vector<GraspContact> g;
   g.reserve(contacts.size());
   for (const auto& s : contacts) g.push_back({s.point, s.normal});
-  GraspQualityOptions opt;
-  opt.friction = request.friction;
-  opt.cone_edges = edges;
-  opt.torque_scale = torque_scale;
-  const double e = ferrari_canny_epsilon(g, Vec3::Zero(), opt);
+  const double e = ferrari_canny_epsilon(g, Vec3::Zero(), epsilon_options(edges));
   const std::lock_guard<std::mutex> lock(epsilon_mutex_);
   epsilon_cache_.emplace(std::move(key), e);
   return e;
 }
 
+bool PlannerContext::epsilon_zero_without_hull(const std::vector<SurfaceSample>& contacts, int edges) const {
+  std::vector<double> key = epsilon_key(contacts, edges);
+  {
+    const std::lock_guard<std::mutex> lock(epsilon_mutex_);
+    const auto it = epsilon_cache_.find(key);
+    if (it != epsilon_cache_.end()) return !(it->second > 0);
+  }
+  std::vector<GraspContact> g;
+  g.reserve(contacts.size());
+  for (const auto& s : contacts) g.push_back({s.point, s.normal});
+  if (!epsilon_is_zero_without_hull(g, Vec3::Zero(), epsilon_options(edges))) return false;
+  // Exactly what epsilon() would compute and cache for this key.
+  const std::lock_guard<std::mutex> lock(epsilon_mutex_);
+  epsilon_cache_.emplace(std::move(key), 0.0);
+  return true;
+}
+
 double PlannerContext::min_hold_epsilon(const std::vector<SurfaceSample>& contacts, int keep, int edges) const {
+  // The minimum is 0 as soon as one grasp has epsilon 0: first look for one that the cache or
+  // the cheap tests of ferrari_canny_epsilon show, before any hull is built (same value: the
+  // loop below would return 0 on reaching it, or earlier).
+  for (std::size_t j = 0; j < contacts.size(); ++j) {
+    if (static_cast<int>(j) == keep) continue;
+    std::vector<SurfaceSample> rest;
+    for (std::size_t k = 0; k < contacts.size(); ++k)
+      if (k != j) rest.push_back(contacts[k]);
+    if (epsilon_zero_without_hull(rest, edges)) return 0;
+  }
   double e = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < contacts.size(); ++j) {
     if (static_cast<int>(j) == keep) continue;

@@ -13,6 +13,7 @@
 #include "strata/kinematics/hand.hpp"
 #include "strata/kinematics/ik.hpp"
 #include "strata/planner/collision.hpp"
+#include "strata/planner/grasp_quality.hpp"
 #include "strata/planner/palm_flows.hpp"
 #include "strata/planner/plan_request.hpp"
 
@@ -114,6 +115,11 @@ class PlannerContext {
   /// min over fingers j != keep of epsilon(contacts without j): the grasps that hold the
   /// object while j is away (keep < 0: over all j). Conservative 4-edge cone when edges = 4.
   double min_hold_epsilon(const std::vector<SurfaceSample>& contacts, int keep, int edges) const;
+  /// True if epsilon(contacts, edges) is 0 by the cache or by ferrari_canny_epsilon's cheap
+  /// tests (epsilon_is_zero_without_hull; cached as 0 then); false says nothing.
+  bool epsilon_zero_without_hull(const std::vector<SurfaceSample>& contacts, int edges) const;
+  /// The grasp-quality options of epsilon() with `edges` cone edges.
+  GraspQualityOptions epsilon_options(int edges) const;
   /// Number of IK samples for a chart move of |delta|.
   int chart_samples(double delta) const;
 

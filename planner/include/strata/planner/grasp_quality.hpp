@@ -32,6 +32,12 @@ struct GraspQualityOptions {
 double ferrari_canny_epsilon(const std::vector<GraspContact>& contacts, const Vec3& center,
                              const GraspQualityOptions& options);
 
+/// True if ferrari_canny_epsilon(contacts, center, options) is 0 by its cheap tests alone
+/// (too few wrenches, a separating direction, rank < 6), without building a hull; false
+/// says nothing. The same tests, so a true here is exactly a 0 there.
+bool epsilon_is_zero_without_hull(const std::vector<GraspContact>& contacts, const Vec3& center,
+                                  const GraspQualityOptions& options);
+
 /// The edge wrenches used by ferrari_canny_epsilon (6 x contacts*edges), for tests and tools.
 Eigen::MatrixXd contact_wrenches(const std::vector<GraspContact>& contacts, const Vec3& center,
                                  const GraspQualityOptions& options);
