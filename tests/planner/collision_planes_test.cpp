@@ -201,3 +201,37 @@ TEST(FingerPlanes, CarriedPlanesKeepEveryVerdict) {
       EXPECT_EQ(with, without) << name;
   }
 }
+
+// segment_clearance with planes (given ones, the contact's, the nodes') against itself without:
+// the same verdict, and on a failure the same failing point and distance; never more queries.
+TEST(SupportPlanes, SegmentClearanceVerdictsUnchanged) {
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<double> U(0, 1);
+  for (const auto& [name, o] : convex_objects()) {
+    const double tol = 1e-4 * o->bounds().diagonal();
+    int failing = 0, saved = 0;
+    for (int k = 0; k < 800; ++k) {
+      const Vec3 a = random_point(*o, rng, 1.6), b = random_point(*o, rng, 1.6);
+      const double ta = 0.2 * U(rng), tb = 0.2 * U(rng);
+      SupportPlanes planes;
+      for (int j = 0; j < 2; ++j) {
+        const Projection f = o->project(a + U(rng) * (b - a));
+        planes.add(f.point, f.normal);
+      }
+      const FreeBall ball = k % 2 ? tangent_ball(*o, o->project(a).point, 0.5 * o->bounds().diagonal(), 0.5 * tol) : FreeBall{};
+      const SegmentClearance with = segment_clearance(*o, a, b, ta, tb, tol, ball, &planes);
+      const SegmentClearance without = segment_clearance(*o, a, b, ta, tb, tol, ball);
+      ASSERT_EQ(with.clear, without.clear) << name << " " << k;
+      if (!with.clear) {
+        EXPECT_EQ(with.distance, without.distance) << name << " " << k;
+        EXPECT_EQ(with.point, without.point) << name << " " << k;
+      }
+      EXPECT_LE(with.evaluations, without.evaluations) << name << " " << k;
+      failing += !with.clear;
+      saved += without.evaluations - with.evaluations;
+    }
+    std::printf("%s: %d of 800 segments fail; planes saved %d queries\n", name.c_str(), failing, saved);
+    EXPECT_GT(failing, 50) << name;
+    EXPECT_GT(saved, 0) << name;
+  }
+}
