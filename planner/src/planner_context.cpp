@@ -92,6 +92,7 @@ std::vector<SurfaceSample> surface_spread_samples(const Object& object, int coun
 
 PlannerContext::PlannerContext(const Object& o, const Hand& h, const PlanRequest& r, CandidateSource source)
     : object(o), hand(h), request(r), fingers(h.size()), candidate_source(source) {
+  convex_ = o.convex();
   domain = o.domain();
   const Box3 b = o.bounds();
   torque_scale = 0.5 * (b.hi - b.lo).maxCoeff();
@@ -134,13 +135,30 @@ Vec3 PlannerContext::tip(int finger, const Vec2& uv, double z) const {
   return object.lift(c, ProjectionMode::smooth).point;
 }
 
-double PlannerContext::epsilon(const std::vector<SurfaceSample>& contacts, int edges) const {
+namespace {
+
+std::vector<double> epsilon_key(const std::vector<SurfaceSample>& contacts, int edges) {
   // A contact is fully determined by its (u, v) (the same (u, v) always lifts to the same
   // point and normal), so the key is exact; the order of the contacts is part of it.
   std::vector<double> key;
   key.reserve(1 + 2 * contacts.size());
   key.push_back(edges);
   for (const auto& s : contacts) key.push_back(s.uv.x()), key.push_back(s.uv.y());
+  return key;
+}
+
+}  // namespace
+
+GraspQualityOptions PlannerContext::epsilon_options(int edges) const {
+  GraspQualityOptions opt;
+  opt.friction = request.friction;
+  opt.cone_edges = edges;
+  opt.torque_scale = torque_scale;
+  return opt;
+}
+
+double PlannerContext::epsilon(const std::vector<SurfaceSample>& contacts, int edges) const {
+  std::vector<double> key = epsilon_key(contacts, edges);
   {
     const std::lock_guard<std::mutex> lock(epsilon_mutex_);
     const auto it = epsilon_cache_.find(key);
@@ -149,17 +167,40 @@ double PlannerContext::epsilon(const std::vector<SurfaceSample>& contacts, int e
   std::vector<GraspContact> g;
   g.reserve(contacts.size());
   for (const auto& s : contacts) g.push_back({s.point, s.normal});
-  GraspQualityOptions opt;
-  opt.friction = request.friction;
-  opt.cone_edges = edges;
-  opt.torque_scale = torque_scale;
-  const double e = ferrari_canny_epsilon(g, Vec3::Zero(), opt);
+  const double e = ferrari_canny_epsilon(g, Vec3::Zero(), epsilon_options(edges));
   const std::lock_guard<std::mutex> lock(epsilon_mutex_);
   epsilon_cache_.emplace(std::move(key), e);
   return e;
 }
 
+bool PlannerContext::epsilon_zero_without_hull(const std::vector<SurfaceSample>& contacts, int edges) const {
+  std::vector<double> key = epsilon_key(contacts, edges);
+  {
+    const std::lock_guard<std::mutex> lock(epsilon_mutex_);
+    const auto it = epsilon_cache_.find(key);
+    if (it != epsilon_cache_.end()) return !(it->second > 0);
+  }
+  std::vector<GraspContact> g;
+  g.reserve(contacts.size());
+  for (const auto& s : contacts) g.push_back({s.point, s.normal});
+  if (!epsilon_is_zero_without_hull(g, Vec3::Zero(), epsilon_options(edges))) return false;
+  // Exactly what epsilon() would compute and cache for this key.
+  const std::lock_guard<std::mutex> lock(epsilon_mutex_);
+  epsilon_cache_.emplace(std::move(key), 0.0);
+  return true;
+}
+
 double PlannerContext::min_hold_epsilon(const std::vector<SurfaceSample>& contacts, int keep, int edges) const {
+  // The minimum is 0 as soon as one grasp has epsilon 0: first look for one that the cache or
+  // the cheap tests of ferrari_canny_epsilon show, before any hull is built (same value: the
+  // loop below would return 0 on reaching it, or earlier).
+  for (std::size_t j = 0; j < contacts.size(); ++j) {
+    if (static_cast<int>(j) == keep) continue;
+    std::vector<SurfaceSample> rest;
+    for (std::size_t k = 0; k < contacts.size(); ++k)
+      if (k != j) rest.push_back(contacts[k]);
+    if (epsilon_zero_without_hull(rest, edges)) return 0;
+  }
   double e = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < contacts.size(); ++j) {
     if (static_cast<int>(j) == keep) continue;
@@ -185,22 +226,27 @@ FreeBall contact_ball(const Object& object, const Vec3& point) {
 }
 
 bool PlannerContext::clears_object(int finger, const Pose& pose, const JointVec& q, const ClearanceRule& rule,
-                                   const FreeBall& ball) const {
+                                   const FreeBall& ball, FingerPlanes* planes) const {
   if (std::chrono::steady_clock::now() > deadline)
     throw TimeLimitReached(time_limit_message(request.time_limit));
   const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
-  const FingerClearance c = finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), rule, clearance_tolerance, ball);
+  // Without planes from earlier checks, a check still uses those of its own evaluations.
+  FingerPlanes fresh;
+  if (convex_ && planes == nullptr) planes = &fresh;
+  if (!convex_) planes = nullptr;
+  const FingerClearance c =
+      finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), rule, clearance_tolerance, ball, planes);
   collision_checks.fetch_add(1, std::memory_order_relaxed);
   distance_queries.fetch_add(c.evaluations, std::memory_order_relaxed);
   return c.clear;
 }
 
 bool PlannerContext::holds_clear(int finger, const Pose& before, const JointVec& q_before, const Pose& pose,
-                                 const JointVec& q, double budget, const FreeBall& ball) const {
+                                 const JointVec& q, double budget, const FreeBall& ball, FingerPlanes* planes) const {
   const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
   ClearanceRule rule = moved_between(finger_links(f, q_before), before.p, before.R, finger_links(f, q), pose.p, pose.R);
   rule.spread = budget;
-  return clears_object(finger, pose, q, rule, ball);
+  return clears_object(finger, pose, q, rule, ball, planes);
 }
 
 bool PlannerContext::clears_finger(int i, const JointVec& q_i, int j, const JointVec& q_j, double motion) const {
