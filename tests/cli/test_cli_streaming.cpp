@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <fstream>
 #include <random>
 
 #include "cli_support.hpp"
@@ -76,9 +77,21 @@ TEST(CliStreaming, TheChartCacheGivesTheSameOutput) {
   RunResult cold = run_command("STRATA_CACHE_DIR=cache " + args + "cold.csv", dir.path);
   RunResult warm = run_command("STRATA_CACHE_DIR=cache " + args + "warm.csv", dir.path);
   ASSERT_EQ(none.status + cold.status + warm.status, 0) << none.err << cold.err << warm.err;
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path / "cache"), {}), 1);
+  // The disk parameterisation and the projector (with the mesh report).
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path / "cache"), {}), 2);
   EXPECT_EQ(slurp(dir.path / "cold.csv"), slurp(dir.path / "none.csv"));
   EXPECT_EQ(slurp(dir.path / "warm.csv"), slurp(dir.path / "none.csv"));
+  EXPECT_EQ(warm.err, none.err);
+  // Damaged cache files are rebuilt: the same output.
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path / "cache")) {
+    std::string bytes = slurp(entry.path());
+    bytes[bytes.size() / 2] ^= 0x55;
+    std::ofstream(entry.path(), std::ios::binary) << bytes;
+  }
+  RunResult damaged = run_command("STRATA_CACHE_DIR=cache " + args + "damaged.csv", dir.path);
+  ASSERT_EQ(damaged.status, 0) << damaged.err;
+  EXPECT_EQ(slurp(dir.path / "damaged.csv"), slurp(dir.path / "none.csv"));
+  EXPECT_EQ(damaged.err, none.err);
 }
 
 // Peak resident memory (kB) of a shell command, from the kernel's account of the child.

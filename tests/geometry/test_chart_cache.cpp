@@ -24,6 +24,13 @@ std::vector<std::array<Vec2, 3>> chart_of(const TriangleMesh& mesh, const std::s
   return object.chart()->corner_uv();
 }
 
+std::vector<fs::path> uv_files(const fs::path& dir) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().extension() == ".uv") out.push_back(e.path());
+  return out;
+}
+
 void expect_same_bits(const std::vector<std::array<Vec2, 3>>& a, const std::vector<std::array<Vec2, 3>>& b) {
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof a[0]), 0);
@@ -35,16 +42,24 @@ TEST(ChartCache, AStoredParameterizationIsReadBackAsComputed) {
   const TriangleMesh cow = load_mesh(STRATA_MESH_DIR "/cow.off");
   const auto computed = chart_of(cow, "");
   expect_same_bits(chart_of(cow, dir.string()), computed);  // computed, then stored
-  ASSERT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
-  const fs::path file = fs::directory_iterator(dir)->path();
+  ASSERT_EQ(uv_files(dir).size(), 1u);  // beside the projector's file (test_projector_cache.cpp)
+  const fs::path file = uv_files(dir)[0];
   expect_same_bits(chart_of(cow, dir.string()), computed);  // read back
 
-  // A file whose corners were changed no longer passes the bijectivity check: recomputed.
+  // A file whose corners were changed (the checksum, and here the bijectivity check, tell): recomputed.
   {
     std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
-    f.seekp(32 + 48 * 10);  // header, then face 10's corners: all at one point (degenerate)
+    f.seekp(40 + 48 * 10);  // header, then face 10's corners: all at one point (degenerate)
     const double zero[6] = {0.5, 0.5, 0.5, 0.5, 0.5, 0.5};
     f.write(reinterpret_cast<const char*>(zero), sizeof zero);
+  }
+  expect_same_bits(chart_of(cow, dir.string()), computed);
+  // A changed corner that keeps the chart bijective: only the checksum tells.
+  {
+    std::fstream f(file, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(40 + 48 * 20);
+    const double moved = computed[20][0].x() + 1e-12;
+    f.write(reinterpret_cast<const char*>(&moved), sizeof moved);
   }
   expect_same_bits(chart_of(cow, dir.string()), computed);
   // A truncated file, or one of another mesh (the same name by copy), is a miss.
@@ -53,7 +68,7 @@ TEST(ChartCache, AStoredParameterizationIsReadBackAsComputed) {
   TriangleMesh moved = cow;
   moved.vertices[0].x() += 1e-9;  // another mesh: another file
   chart_of(moved, dir.string());
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
+  EXPECT_EQ(uv_files(dir).size(), 2u);
   fs::remove_all(dir);
 }
 

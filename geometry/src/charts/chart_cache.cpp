@@ -2,18 +2,28 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+
+#ifndef STRATA_CACHE_FINGERPRINT
+#error "STRATA_CACHE_FINGERPRINT (a hash of the sources of strata_geometry) is set by geometry/CMakeLists.txt"
+#endif
 
 namespace strata::detail {
 namespace {
 
 namespace fs = std::filesystem;
 
-// Bumped whenever the parameterisation could give other corners for the same mesh.
-constexpr char kMagic[16] = "strata-param-1\n";
+// Temporary files are named per process and per store: two threads storing the same mesh do not
+// write into one file.
+std::atomic<unsigned> next_temporary{0};
+
+// Bumped when the layout changes (2: the build's fingerprint and a checksum). A build from other
+// sources has another fingerprint (geometry/CMakeLists.txt): its files are misses.
+constexpr char kMagic[16] = "strata-param-2\n";
 
 // Two 64-bit FNV-1a hashes (different offsets) over the vertices' and faces' bytes: a file name
 // that only this mesh, vertex for vertex and face for face, gets.
@@ -36,14 +46,31 @@ std::string mesh_key(const TriangleMesh& mesh) {
 
 struct Header {
   char magic[16];
+  char fingerprint[80];    ///< of the build that computed, checked and stored the corners
   std::uint64_t vertices, faces;
+  std::uint64_t checksum;  ///< of the corners
 };
 
-Header header_of(const TriangleMesh& mesh) {
+std::uint64_t checksum_of(const CornerUv& uv) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  const auto* p = reinterpret_cast<const unsigned char*>(uv.data());
+  for (std::size_t i = 0; i + 8 <= uv.size() * sizeof uv[0]; i += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, p + i, 8);
+    h = (h ^ w) * 1099511628211ull;
+    h ^= h >> 29;
+  }
+  return h;
+}
+
+Header header_of(const TriangleMesh& mesh, const CornerUv& uv) {
   Header h{};
   std::memcpy(h.magic, kMagic, sizeof kMagic);
+  static_assert(sizeof STRATA_CACHE_FINGERPRINT <= sizeof h.fingerprint);
+  std::memcpy(h.fingerprint, STRATA_CACHE_FINGERPRINT, sizeof STRATA_CACHE_FINGERPRINT);
   h.vertices = mesh.vertices.size();
   h.faces = mesh.faces.size();
+  h.checksum = checksum_of(uv);
   return h;
 }
 
@@ -54,13 +81,18 @@ std::optional<CornerUv> load_cached_parameterization(const std::string& folder, 
   std::ifstream in(fs::path(folder) / mesh_key(mesh), std::ios::binary);
   if (!in) return std::nullopt;
   Header h{};
-  const Header want = header_of(mesh);
-  if (!in.read(reinterpret_cast<char*>(&h), sizeof h) || std::memcmp(&h, &want, sizeof h) != 0) return std::nullopt;
+  Header want = header_of(mesh, {});
+  want.checksum = 0;
+  if (!in.read(reinterpret_cast<char*>(&h), sizeof h)) return std::nullopt;
+  const std::uint64_t checksum = h.checksum;
+  h.checksum = 0;
+  if (std::memcmp(&h, &want, sizeof h) != 0) return std::nullopt;
   CornerUv uv(mesh.faces.size());
   static_assert(sizeof(std::array<Vec2, 3>) == 6 * sizeof(double));
   if (!in.read(reinterpret_cast<char*>(uv.data()), static_cast<std::streamsize>(uv.size() * sizeof uv[0])))
     return std::nullopt;
   if (in.peek() != std::char_traits<char>::eof()) return std::nullopt;  // longer than this mesh's corners
+  if (checksum_of(uv) != checksum) return std::nullopt;
   return uv;
 }
 
@@ -69,10 +101,10 @@ void store_cached_parameterization(const std::string& folder, const TriangleMesh
   std::error_code ec;
   fs::create_directories(folder, ec);
   const fs::path target = fs::path(folder) / mesh_key(mesh);
-  const fs::path tmp = target.string() + ".tmp-" + std::to_string(::getpid());
+  const fs::path tmp = target.string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(next_temporary++);
   {
     std::ofstream out(tmp, std::ios::binary);
-    const Header h = header_of(mesh);
+    const Header h = header_of(mesh, corner_uv);
     out.write(reinterpret_cast<const char*>(&h), sizeof h);
     out.write(reinterpret_cast<const char*>(corner_uv.data()), static_cast<std::streamsize>(corner_uv.size() * sizeof corner_uv[0]));
     if (!out) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "internal/chart_cache.hpp"
 #include "mesh_chart_bvh.hpp"
 #include "strata/geometry/error.hpp"
 
@@ -230,6 +231,22 @@ std::optional<MeshChart> MeshChart::if_bijective(std::vector<Tri> corner_uv, con
   auto impl = std::make_unique<Impl>();
   found = run_check(corner_uv, domain, impl->bvh);  // the BVH locate() uses afterwards
   if (!found.ok()) return std::nullopt;
+  impl->domain = domain;
+  double total = 0;
+  for (const Tri& t : corner_uv) {
+    total += signed_area(t);
+    impl->covered_area += std::abs(signed_area(t));
+  }
+  impl->orientation = total >= 0 ? 1 : -1;
+  impl->uv = std::move(corner_uv);
+  return MeshChart(std::move(impl));
+}
+
+// if_bijective without the check: the corners were checked by this build of strata before (the chart
+// cache trusts a file only then). The same chart, BVH included.
+MeshChart detail::CheckedChart::make(std::vector<Tri> corner_uv, const ChartDomain& domain) {
+  auto impl = std::make_unique<MeshChart::Impl>();
+  impl->bvh.build(corner_uv);
   impl->domain = domain;
   double total = 0;
   for (const Tri& t : corner_uv) {

@@ -23,20 +23,18 @@ std::optional<MeshChart> try_build(ChartAttempt a, const std::string& label, std
   }
 }
 
-// A disk parameterisation from the cache, checked as a computed one is, else computed (and stored).
+// A disk parameterisation from the cache (checked by this build before it was stored: not again),
+// else computed (and stored).
 ChartAttempt cached_parameterization(const TriangleMesh& mesh, const MeshReport& report, const std::string& folder) {
   if (std::optional<detail::CornerUv> uv = detail::load_cached_parameterization(folder, mesh)) {
     ChartAttempt a;
-    ChartCheck found;
-    a.chart = MeshChart::if_bijective(*uv, a.domain, found);  // the default domain, [0, 1]^2, as computed
-    if (a.chart) {
-      a.ok = true;
-      a.corner_uv = std::move(*uv);
-      return a;
-    }
+    a.ok = true;
+    a.chart = detail::CheckedChart::make(*uv, a.domain);  // the default domain, [0, 1]^2, as computed
+    a.corner_uv = std::move(*uv);
+    return a;
   }
   ChartAttempt a = parameterization_chart(mesh, report);
-  if (a.ok) detail::store_cached_parameterization(folder, mesh, a.corner_uv);
+  if (a.ok && a.chart) detail::store_cached_parameterization(folder, mesh, a.corner_uv);
   return a;
 }
 

@@ -96,6 +96,8 @@ struct MeshProjector::Impl {
     return c;
   }
 
+  /// mesh, report, rule, box, diag, tie_tol and a new id (the start of every construction).
+  void set_up(TriangleMesh input, MeshReport input_report);
   void build_grid();
   void build_sign();
   void build_side_labels();

@@ -14,6 +14,7 @@
 #include <tbb/parallel_invoke.h>
 
 #include "internal/edge_sides.hpp"
+#include "internal/projector_cache.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/mesh_atlas.hpp"
 #include "strata/geometry/mesh_projector.hpp"
@@ -69,15 +70,21 @@ Reach closest_reach(const TriangleMesh& mesh, double diagonal) {
 // The projector and the chart need only the validated mesh, and each other not at all: they are
 // built side by side (armadillo, 52k faces: the disk parameterisation's serial sparse solve runs
 // while the projector's tree is built). Their errors are raised in the order of a serial build.
+// With a cache folder, a projector built for the same mesh by an earlier run is read back instead
+// of validating and building (its report included); a newly built one is stored for the next run.
 MeshProjector build_projector_and_chart(TriangleMesh mesh, const MeshObjectOptions& o, const std::string& label,
                                         ChartChoice& choice) {
-  MeshReport report = validate_mesh(mesh);  // throws for an empty mesh or bad indices
-  std::optional<MeshProjector> projector;
+  std::optional<MeshProjector> projector = detail::ProjectorCache::load(o.chart_cache, mesh);
+  const bool cached = projector.has_value();
+  // Validation throws for an empty mesh or bad indices (a cached mesh has neither).
+  MeshReport report = cached ? projector->report() : validate_mesh(mesh);
   std::exception_ptr projector_failed, chart_failed;
   tbb::parallel_invoke(
       [&] {
+        if (cached) return;
         try {
           projector.emplace(mesh, report);
+          detail::ProjectorCache::store(o.chart_cache, *projector);
         } catch (...) {
           projector_failed = std::current_exception();
         }

@@ -54,20 +54,26 @@ MeshProjector::MeshProjector(TriangleMesh mesh) : impl_(std::make_unique<Impl>()
   *this = MeshProjector(std::move(mesh), std::move(report));
 }
 
-MeshProjector::MeshProjector(TriangleMesh mesh, MeshReport report) : impl_(std::make_unique<Impl>()) {
-  auto& m = *impl_;
+void MeshProjector::Impl::set_up(TriangleMesh input, MeshReport input_report) {
   static std::atomic<std::uint64_t> next_id{1};
-  m.id = next_id++;
-  m.report = std::move(report);
-  m.mesh = std::move(mesh);
-  m.rule = m.report.clean() ? SignRule::pseudo_normal : SignRule::winding_number;
-  for (const auto& f : m.mesh.faces)
-    for (int v : f) m.box.lo = m.box.lo.cwiseMin(m.mesh.vertices[v]), m.box.hi = m.box.hi.cwiseMax(m.mesh.vertices[v]);
-  m.diag = m.box.diagonal();
+  id = next_id++;
+  report = std::move(input_report);
+  mesh = std::move(input);
+  rule = report.clean() ? SignRule::pseudo_normal : SignRule::winding_number;
+  for (const auto& f : mesh.faces)
+    for (int v : f) box.lo = box.lo.cwiseMin(mesh.vertices[v]), box.hi = box.hi.cwiseMax(mesh.vertices[v]);
+  diag = box.diagonal();
   // Tolerances, the grid's cells and the tree's frames are fractions of the diagonal: a mesh whose
   // faces all collapse to one point has none (found by fuzzing: 0 / 0 cell counts in build_grid).
-  require(m.diag > 0, "mesh has zero extent: every vertex its faces use is the same point; nothing to project onto");
-  m.tie_tol = 1e-13 * m.diag;
+  require(diag > 0, "mesh has zero extent: every vertex its faces use is the same point; nothing to project onto");
+  tie_tol = 1e-13 * diag;
+}
+
+MeshProjector::MeshProjector(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+MeshProjector::MeshProjector(TriangleMesh mesh, MeshReport report) : impl_(std::make_unique<Impl>()) {
+  auto& m = *impl_;
+  m.set_up(std::move(mesh), std::move(report));
   const std::size_t nf = m.mesh.faces.size();
   {
     // The distance tree (built by Embree on the input order) fixes the internal face order.

@@ -15,6 +15,9 @@
 namespace strata {
 
 class MeshAtlas;
+namespace detail {
+struct CheckedChart;  // geometry/src/charts/mesh_chart.cpp
+}
 
 /// Where a mesh's (u, v) chart comes from. automatic: texture, else radial, else parameterization,
 /// else an atlas of several charts (MeshAtlas), else none.
@@ -84,6 +87,8 @@ class MeshChart {
 
  private:
   struct Impl;
+  // Builds a chart from corners that this build of strata checked before (the chart cache).
+  friend struct detail::CheckedChart;
   explicit MeshChart(std::unique_ptr<Impl> checked);
   std::unique_ptr<Impl> impl_;
 };

@@ -10,6 +10,10 @@
 
 namespace strata {
 
+namespace detail {
+struct ProjectorCache;  // geometry/src/mesh/projector_cache.cpp
+}
+
 /// The closest point of a mesh to a query point p.
 struct MeshPoint {
   Vec3 point = Vec3::Zero();        ///< closest point on the mesh
@@ -55,6 +59,9 @@ class MeshProjector {
 
  private:
   struct Impl;
+  // The projector cache stores a built projector's state and reads it back for the same mesh.
+  friend struct detail::ProjectorCache;
+  explicit MeshProjector(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 
