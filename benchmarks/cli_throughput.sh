@@ -49,8 +49,9 @@ for ((r = 1; r <= reps; ++r)); do
   /usr/bin/time -f "$r raw_embree %e %M %U %S" -o "$work/t" "$raw" "$mesh" "$work/points.csv" "$work/raw.csv"
   cat "$work/t"
   if [[ -n ${STRATA_BEFORE:-} ]]; then
-    /usr/bin/time -f "$r before %e %M %U %S" -o "$work/t" "$STRATA_BEFORE" project --object "$mesh" \
-      --points "$work/points.csv" --out "$work/before.csv" "$@"
+    # its own cache: the two builds' files differ (another format or fingerprint: each a miss for the other)
+    STRATA_CACHE_DIR=$work/cache-before /usr/bin/time -f "$r before %e %M %U %S" -o "$work/t" "$STRATA_BEFORE" \
+      project --object "$mesh" --points "$work/points.csv" --out "$work/before.csv" "$@"
     cat "$work/t"
   fi
 done | tee "$work/runs"
@@ -60,3 +61,8 @@ for p in strata_cold strata raw_embree ${STRATA_BEFORE:+before}; do
        "$(awk -v p="$p" '$2 == p { print $4 }' "$work/runs" | median) kB"
 done
 [[ $(wc -l < "$work/strata.csv") == $((points + 1)) ]] || { echo "strata wrote $(wc -l < "$work/strata.csv") lines" >&2; exit 1; }
+if [[ -n ${STRATA_BEFORE:-} ]]; then
+  cmp -s "$work/strata.csv" "$work/before.csv" && echo "outputs: strata and before byte-identical" ||
+    { echo "outputs: strata and before DIFFER" >&2; exit 1; }
+fi
+echo "cache: $(du -sh "$work/cache" | cut -f1) ($(ls "$work/cache" | tr '\n' ' '))"
