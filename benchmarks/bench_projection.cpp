@@ -31,6 +31,7 @@
 
 #include "strata/geometry/mesh_chart.hpp"
 #include "strata/geometry/mesh_io.hpp"
+#include "strata/geometry/mesh_object.hpp"
 #include "strata/geometry/mesh_projector.hpp"
 #include "support/brute_force.hpp"
 #include "support/cgal_aabb.hpp"
@@ -490,8 +491,10 @@ std::string summary(const SummaryReporter& rep) {
 /// distance tree, the sign data, the start grid, the side labels), their sum, and MeshProjector(mesh)
 /// (the constructor that does both); FCPW's scene
 /// build, alone and with computeObjectNormals (what its recordNormal needs). Seconds, median
-/// [min–max]; ratios strata / FCPW of the medians.
+/// [min–max]; ratios strata / FCPW of the medians. Also what a later `strata project` run does
+/// instead: a MeshObject (chart none) whose projector and report are read from the cache folder.
 const char* const kProjectorOfMesh = "strata MeshProjector(mesh) (the constructor: validates, then builds)";
+const char* const kFromCache = "strata MeshObject(mesh), chart none: report and projector read from the cache";
 
 std::string build_table(int reps) {
   struct Times {
@@ -502,6 +505,11 @@ std::string build_table(int reps) {
   for (const auto& fx : g_fixtures) {
     std::map<std::string, Times> t;
     std::vector<std::string> order;
+    strata::MeshObjectOptions cached;
+    cached.chart = strata::ChartSource::none;
+    cached.chart_cache =
+        (std::filesystem::temp_directory_path() / ("strata-bench-cache-" + std::to_string(::getpid()))).string();
+    { const strata::MeshObject fill(fx->mesh, fx->name, cached); }  // builds and stores
     auto timed = [&](const std::string& what, int mode, auto&& build) {
       if (!t.count(what)) order.push_back(what);
       const double c0 = cpu_seconds(CLOCK_PROCESS_CPUTIME_ID);
@@ -526,12 +534,17 @@ std::string build_table(int reps) {
         if (mode == 1) t[total].one.push_back(v.first + p.first);
         else t[total].wall.push_back(v.first + p.first), t[total].cpu.push_back(v.second + p.second);
         timed(kProjectorOfMesh, mode, [&] { benchmark::DoNotOptimize(MeshProjector(fx->mesh)); });
+        timed(kFromCache, mode, [&] {
+          const strata::MeshObject object(fx->mesh, fx->name, cached);
+          benchmark::DoNotOptimize(&object);
+        });
 #ifdef STRATA_HAVE_FCPW
         timed("FCPW build", mode, [&] { benchmark::DoNotOptimize(sb::make_fcpw(fx->mesh)); });
         timed("FCPW build + computeObjectNormals", mode, [&] { benchmark::DoNotOptimize(sb::make_fcpw(fx->mesh, true)); });
 #endif
       }
     }
+    std::filesystem::remove_all(cached.chart_cache);
     auto cell = [](const std::vector<double>& v) {
       const Stat x = stat_of(v);
       return numfmt("%.3g", x.med) + " [" + numfmt("%.3g", x.lo) + "–" + numfmt("%.3g", x.hi) + "]";
