@@ -105,8 +105,9 @@ TEST(PlanParameterisedMesh, CowFullTurn) {
   EXPECT_GT(cut, 0);
 }
 
-// cow.off at 180 degrees and fandisk.off at 90 degrees are no longer planned since the fingers are
-// kept out of the object (stuck at 20.6 % and 79-82 %; docs/planner.md, "Known limitations").
+// fandisk.off at 90 degrees is not planned since the fingers are kept out of the object (stuck
+// at 79-82 %; docs/planner.md, "Known limitations"); cow.off at 180 degrees is again (since the
+// gait search), and 360 is the test above.
 
 // 75k triangles (its chart takes ~3 s to build); its relocations need the staircase paths.
 // bunny00.off turned by 180 degrees gets stuck at 58 % since the fingers are kept out of the
