@@ -1,12 +1,11 @@
 #include "internal/chart_cache.hpp"
 
-#include <unistd.h>
-
-#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+
+#include "internal/cache_file.hpp"
 
 #ifndef STRATA_CACHE_FINGERPRINT
 #error "STRATA_CACHE_FINGERPRINT (a hash of the sources of strata_geometry) is set by geometry/CMakeLists.txt"
@@ -16,10 +15,6 @@ namespace strata::detail {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Temporary files are named per process and per store: two threads storing the same mesh do not
-// write into one file.
-std::atomic<unsigned> next_temporary{0};
 
 // Bumped when the layout changes (2: the build's fingerprint and a checksum). A build from other
 // sources has another fingerprint (geometry/CMakeLists.txt): its files are misses.
@@ -98,23 +93,12 @@ std::optional<CornerUv> load_cached_parameterization(const std::string& folder, 
 
 void store_cached_parameterization(const std::string& folder, const TriangleMesh& mesh, const CornerUv& corner_uv) {
   if (folder.empty() || corner_uv.size() != mesh.faces.size()) return;
-  std::error_code ec;
-  fs::create_directories(folder, ec);
-  const fs::path target = fs::path(folder) / mesh_key(mesh);
-  const fs::path tmp = target.string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(next_temporary++);
-  {
-    std::ofstream out(tmp, std::ios::binary);
+  store_cache_file(fs::path(folder) / mesh_key(mesh), [&](std::ofstream& out) {
     const Header h = header_of(mesh, corner_uv);
     out.write(reinterpret_cast<const char*>(&h), sizeof h);
     out.write(reinterpret_cast<const char*>(corner_uv.data()), static_cast<std::streamsize>(corner_uv.size() * sizeof corner_uv[0]));
-    if (!out) {
-      out.close();
-      fs::remove(tmp, ec);
-      return;
-    }
-  }
-  fs::rename(tmp, target, ec);
-  if (ec) fs::remove(tmp, ec);
+    return static_cast<bool>(out);
+  });
 }
 
 }  // namespace strata::detail

@@ -222,6 +222,18 @@ struct MeshChart::Impl {
   int orientation = 1;
   double covered_area = 0;
   detail::UvBvh bvh;
+
+  // Keeps checked corners with their domain, orientation and covered area.
+  void keep(std::vector<Tri> corner_uv, const ChartDomain& d) {
+    domain = d;
+    double total = 0;
+    for (const Tri& t : corner_uv) {
+      total += signed_area(t);
+      covered_area += std::abs(signed_area(t));
+    }
+    orientation = total >= 0 ? 1 : -1;
+    uv = std::move(corner_uv);
+  }
 };
 
 MeshChart::MeshChart(std::unique_ptr<Impl> checked) : impl_(std::move(checked)) {}
@@ -231,14 +243,7 @@ std::optional<MeshChart> MeshChart::if_bijective(std::vector<Tri> corner_uv, con
   auto impl = std::make_unique<Impl>();
   found = run_check(corner_uv, domain, impl->bvh);  // the BVH locate() uses afterwards
   if (!found.ok()) return std::nullopt;
-  impl->domain = domain;
-  double total = 0;
-  for (const Tri& t : corner_uv) {
-    total += signed_area(t);
-    impl->covered_area += std::abs(signed_area(t));
-  }
-  impl->orientation = total >= 0 ? 1 : -1;
-  impl->uv = std::move(corner_uv);
+  impl->keep(std::move(corner_uv), domain);
   return MeshChart(std::move(impl));
 }
 
@@ -247,14 +252,7 @@ std::optional<MeshChart> MeshChart::if_bijective(std::vector<Tri> corner_uv, con
 MeshChart detail::CheckedChart::make(std::vector<Tri> corner_uv, const ChartDomain& domain) {
   auto impl = std::make_unique<MeshChart::Impl>();
   impl->bvh.build(corner_uv);
-  impl->domain = domain;
-  double total = 0;
-  for (const Tri& t : corner_uv) {
-    total += signed_area(t);
-    impl->covered_area += std::abs(signed_area(t));
-  }
-  impl->orientation = total >= 0 ? 1 : -1;
-  impl->uv = std::move(corner_uv);
+  impl->keep(std::move(corner_uv), domain);
   return MeshChart(std::move(impl));
 }
 

@@ -4,12 +4,9 @@
 // start grid is not stored: it is filled on first use anyway.
 #include "internal/projector_cache.hpp"
 
-#include <unistd.h>
-
 #include <CGAL/version.h>
 #include <embree3/rtcore_config.h>
 
-#include <atomic>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -19,6 +16,7 @@
 #include <ostream>
 #include <type_traits>
 
+#include "internal/cache_file.hpp"
 #include "internal/mesh_projector_impl.hpp"
 
 #ifndef STRATA_CACHE_FINGERPRINT
@@ -30,10 +28,6 @@ namespace strata::detail {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Temporary files are named per process and per store: two threads storing the same mesh do not
-// write into one file.
-std::atomic<unsigned> next_temporary{0};
 
 // What a stored projector was built by: the fingerprint covers the projector's and validation's
 // sources and the compiler and its flags; the libraries' versions are added here.
@@ -264,13 +258,7 @@ void ProjectorCache::store(const std::string& folder, const MeshProjector& proje
   if (folder.empty() || projector.impl_->faces.size() < kMinFaces) return;
   try {
     const MeshProjector::Impl& m = *projector.impl_;
-    std::error_code ec;
-    fs::create_directories(folder, ec);
-    const fs::path target = fs::path(folder) / file_name(m.mesh);
-    const fs::path tmp = target.string() + ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(next_temporary++);
-    bool written = false;
-    {
-      std::ofstream out(tmp, std::ios::binary);
+    store_cache_file(fs::path(folder) / file_name(m.mesh), [&](std::ofstream& out) {
       Header h{};
       out.write(reinterpret_cast<const char*>(&h), sizeof h);  // a placeholder until the checksum is known
       Writer w{out, Hash{}, 0};
@@ -280,11 +268,8 @@ void ProjectorCache::store(const std::string& folder, const MeshProjector& proje
       h = make_header(w.size, w.sum);
       out.seekp(0);
       out.write(reinterpret_cast<const char*>(&h), sizeof h);
-      out.close();
-      written = !out.fail();
-    }
-    if (written) fs::rename(tmp, target, ec);
-    if (!written || ec) fs::remove(tmp, ec);
+      return static_cast<bool>(out);
+    });
   } catch (...) {
     // best effort: the next run builds the projector again
   }
