@@ -46,16 +46,21 @@ bool envelope_at_least(const double* alpha, const double* beta, int count, doubl
   return true;
 }
 
+/// Adds to alpha/beta the line t -> (height of a + t (b - a) over the plane n.x = offset) minus
+/// the threshold ta + t (tb - ta).
+void add_line(const Vec3& n, double offset, const Vec3& a, const Vec3& b, double ta, double tb, double* alpha,
+              double* beta, int& count) {
+  alpha[count] = n.dot(a) - offset - ta;
+  beta[count] = n.dot(b - a) - (tb - ta);
+  ++count;
+}
+
 /// Adds the lines of `planes` over [a, b] with thresholds ta, tb to alpha/beta.
 void add_lines(const SupportPlanes& planes, const Vec3& a, const Vec3& b, double ta, double tb, double* alpha,
                double* beta, int& count) {
-  const Vec3 ab = b - a;
-  for (int k = 0; k < planes.count; ++k) {
-    const Vec3& n = planes.normal[static_cast<std::size_t>(k)];
-    alpha[count] = n.dot(a) - planes.offset[static_cast<std::size_t>(k)] - ta;
-    beta[count] = n.dot(ab) - (tb - ta);
-    ++count;
-  }
+  for (int k = 0; k < planes.count; ++k)
+    add_line(planes.normal[static_cast<std::size_t>(k)], planes.offset[static_cast<std::size_t>(k)], a, b, ta, tb,
+             alpha, beta, count);
 }
 
 }  // namespace
@@ -125,10 +130,7 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
     for (const int k : {lo, hi}) {
       const Node& nd = nodes[k];
       if (std::isnan(nd.d) || !nd.foot.normal.allFinite() || !nd.foot.point.allFinite()) continue;
-      const double offset = nd.foot.normal.dot(nd.foot.point);
-      alpha[lines] = nd.foot.normal.dot(p0) - offset - h0;
-      beta[lines] = nd.foot.normal.dot(p1 - p0) - (h1 - h0);
-      ++lines;
+      add_line(nd.foot.normal, nd.foot.normal.dot(nd.foot.point), p0, p1, h0, h1, alpha, beta, lines);
     }
     return lines > 0 && envelope_at_least(alpha, beta, lines, -tolerance + kPlaneMarginFraction * tolerance);
   };

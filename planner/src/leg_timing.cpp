@@ -23,6 +23,7 @@ std::vector<LegPiece> cut_leg(const LegTiming& timing, double delta, const std::
   // linear in the way, and without it any cut would be as good as none.
   const double stop = timing.min_duration;
   std::vector<double> best(n + 1, std::numeric_limits<double>::infinity());
+  std::vector<double> last(n + 1, 0);  // duration of best[j]'s last flow
   std::vector<std::size_t> from(n + 1, 0);
   best[0] = 0;
   for (std::size_t j = 1; j <= n; ++j) {
@@ -30,22 +31,17 @@ std::vector<LegPiece> cut_leg(const LegTiming& timing, double delta, const std::
     for (std::size_t i = j; i-- > 0;) {
       stretch = std::max(stretch, profile[i].stretch);
       const double t0 = i == 0 ? 0.0 : profile[i - 1].t;
-      const double total = best[i] + leg_flow_duration(timing, delta * (profile[j - 1].t - t0), stretch) + stop;
-      if (total < best[j]) {
-        best[j] = total;
+      const double duration = leg_flow_duration(timing, delta * (profile[j - 1].t - t0), stretch);
+      if (best[i] + duration + stop < best[j]) {
+        best[j] = best[i] + duration + stop;
+        last[j] = duration;
         from[j] = i;
       }
     }
   }
   if (best[n] - stop > 0.75 * whole) return {{1.0, whole}};
   std::vector<LegPiece> pieces;
-  for (std::size_t j = n; j > 0; j = from[j]) {
-    const std::size_t i = from[j];
-    const double t0 = i == 0 ? 0.0 : profile[i - 1].t;
-    double stretch = 0;
-    for (std::size_t k = i; k < j; ++k) stretch = std::max(stretch, profile[k].stretch);
-    pieces.push_back({profile[j - 1].t, leg_flow_duration(timing, delta * (profile[j - 1].t - t0), stretch)});
-  }
+  for (std::size_t j = n; j > 0; j = from[j]) pieces.push_back({profile[j - 1].t, last[j]});
   std::reverse(pieces.begin(), pieces.end());
   pieces.back().t = 1.0;
   return pieces;

@@ -149,7 +149,15 @@ std::string stuck_message(const PlannerContext& ctx, const PlanBuilder& b, const
   return m.str();
 }
 
-// Steps 1-6 with one candidate source and one relocation policy (PlannerContext::keep_relocatable).
+// The stuck state that got furthest (least of the motion remaining), with its message.
+struct Furthest {
+  double remaining = 2;
+  std::string message;
+  void offer(double r, const std::string& m) {
+    if (r < remaining) remaining = r, message = m;
+  }
+};
+
 // Collision-check work over all attempts of one plan_manipulation call.
 struct CheckWork {
   long checks = 0, queries = 0;
@@ -157,12 +165,12 @@ struct CheckWork {
   // For the time limit's message: the stuck state that got furthest over all attempts, and
   // where the search was (whether any attempt found an initial grasp, the largest part of the
   // motion planned).
-  std::string furthest;
-  double furthest_remaining = 2;
+  Furthest furthest;
   bool grasped = false;
   double done = 0;
 };
 
+// Steps 1-6 with one candidate source and one relocation policy (PlannerContext::keep_relocatable).
 Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& request, detail::CandidateSource source,
                bool keep_relocatable, CheckWork& work) {
   PlannerContext ctx(object, hand, request, source);
@@ -200,26 +208,33 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
 
   // Step 1: initial grasp.
   detail::GraspChoice grasp = detail::initial_grasp(ctx, f_max);
-  std::vector<SurfaceSample> contacts = grasp.contacts;
   work.grasped = true;
 
   PlanBuilder b(plan, ctx);
   b.x = Eigen::VectorXd::Zero(StateLayout::dim_for(n));
   for (int i = 0; i < n; ++i) {
-    b.x[finger_coordinate(i, 0)] = contacts[static_cast<std::size_t>(i)].uv.x();
-    b.x[finger_coordinate(i, 1)] = contacts[static_cast<std::size_t>(i)].uv.y();
+    b.x[finger_coordinate(i, 0)] = grasp.contacts[static_cast<std::size_t>(i)].uv.x();
+    b.x[finger_coordinate(i, 1)] = grasp.contacts[static_cast<std::size_t>(i)].uv.y();
   }
   b.q = grasp.q;
   plan.initial_state = b.x;
   plan.initial_joints = b.q;
-  double min_margin = kInf;
+  // Where the motion is; a checkpoint keeps a copy of it.
+  struct Motion {
+    double remaining = 1, f = 0, min_eps = kInf, min_margin = kInf;
+    int step_index = 0;
+    std::vector<SurfaceSample> contacts;
+  } motion;
+  motion.f = f_max;
+  motion.contacts = grasp.contacts;
+  double &remaining = motion.remaining, &f = motion.f, &min_eps = motion.min_eps, &min_margin = motion.min_margin;
+  int& step_index = motion.step_index;
+  std::vector<SurfaceSample>& contacts = motion.contacts;
   for (int i = 0; i < n; ++i)
     min_margin = std::min(min_margin, joint_margin(hand.fingers[static_cast<std::size_t>(i)], b.q[static_cast<std::size_t>(i)]));
 
   const std::vector<int> everyone = all_but(n, -1);
-  double remaining = 1, f = f_max;
-  int step_index = 0, stalls = 0;
-  double min_eps = kInf;
+  int stalls = 0;
   bool any_motion = r.angle != 0 || r.translation.norm() > 0;
   // The gait search (docs/planner.md, "Gait search"): a checkpoint before every relocation phase
   // that relocated a finger. When the motion gets stuck (in the keep-relocatable attempt), the
@@ -227,9 +242,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
   // and deterministic.
   struct Checkpoint {
     PlanBuilder::Snapshot builder;
-    double remaining = 0, f = 0, min_eps = 0, min_margin = 0;
-    int step_index = 0;
-    std::vector<SurfaceSample> contacts;
+    Motion motion;
     std::map<int, std::vector<int>> banned;  // finger -> candidates the phase must not choose
     std::pair<int, int> first{-1, -1};       // the phase's first relocation (finger, candidate)
     int retries = 0;
@@ -237,8 +250,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
   std::vector<Checkpoint> checkpoints;
   std::optional<Checkpoint> restored;  // the checkpoint whose phase runs next
   int backtracks = 0;
-  std::string stuck;  // the message of the stuck state that got furthest
-  double stuck_remaining = 2;
+  Furthest stuck;  // in this attempt
   while (any_motion && remaining > 0) {
     const double f_try = std::min(f, remaining);
     const LocalStep step = make_local_step(r.axis, r.angle, r.translation, f_try);
@@ -262,12 +274,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
       Checkpoint cp = restored ? std::move(*restored) : Checkpoint{};
       restored.reset();
       cp.builder = b.snapshot();
-      cp.remaining = remaining;
-      cp.f = f;
-      cp.min_eps = min_eps;
-      cp.min_margin = min_margin;
-      cp.step_index = step_index;
-      cp.contacts = contacts;
+      cp.motion = motion;
       detail::RelocationPhase phase(ctx, plan, b, contacts, chk, detail::lookahead(r, b.pose(), f_try, remaining, detail::kLookahead),
                                     step_index, &cp.banned);
       relocated = phase.run();
@@ -280,7 +287,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
     }
     // The search budget is counted over every attempt (work: the ones before this one).
     if (static_cast<double>(work.queries + ctx.distance_queries.load()) > r.max_distance_queries)
-      throw Error("search budget exhausted: " + (stuck.empty() ? stuck_message(ctx, b, chk, remaining) : stuck) +
+      throw Error("search budget exhausted: " + (stuck.message.empty() ? stuck_message(ctx, b, chk, remaining) : stuck.message) +
                   " (the planner used its " + std::to_string(static_cast<long>(r.max_distance_queries)) +
                   " distance queries; PlanRequest::max_distance_queries raises the budget)");
     // Relocation phases that do not let the step through are retried twice, then the step is halved.
@@ -289,23 +296,18 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
     f /= 2;
     if (f >= f_min) continue;
     // Stuck: back to the latest checkpoint with retries left, its phase's first choice banned.
-    if (remaining < stuck_remaining) stuck_remaining = remaining, stuck = stuck_message(ctx, b, chk, remaining);
-    if (remaining < work.furthest_remaining) work.furthest_remaining = remaining, work.furthest = stuck;
+    stuck.offer(remaining, stuck_message(ctx, b, chk, remaining));
+    work.furthest.offer(stuck.remaining, stuck.message);
     // Only the second attempt searches: the greedy first one is cheap and plans the paper's task.
     while (!checkpoints.empty() && checkpoints.back().retries >= detail::kMaxPhaseRetries) checkpoints.pop_back();
-    if (!ctx.keep_relocatable || checkpoints.empty() || backtracks >= detail::kMaxBacktracks) throw GoalNotReachable(stuck);
+    if (!ctx.keep_relocatable || checkpoints.empty() || backtracks >= detail::kMaxBacktracks) throw GoalNotReachable(stuck.message);
     ++backtracks;
     Checkpoint cp = std::move(checkpoints.back());
     checkpoints.pop_back();
     cp.banned[cp.first.first].push_back(cp.first.second);
     ++cp.retries;
     b.restore(cp.builder);
-    remaining = cp.remaining;
-    f = cp.f;
-    min_eps = cp.min_eps;
-    min_margin = cp.min_margin;
-    step_index = cp.step_index;
-    contacts = cp.contacts;
+    motion = cp.motion;
     stalls = 0;
     restored = std::move(cp);
   }
@@ -366,7 +368,7 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
     m.precision(3);
     m << e.what();
     if (!work.grasped) m << "; no initial grasp was found by then";
-    else if (!work.furthest.empty()) m << "; the search had got furthest here: " << work.furthest;
+    else if (!work.furthest.message.empty()) m << "; the search had got furthest here: " << work.furthest.message;
     else m << "; " << 100 * work.done << "% of the motion was planned by then";
     throw Error(m.str());
   }

@@ -76,10 +76,23 @@ Trajectory& Trajectory::operator=(const Trajectory& o) {
   return *this;
 }
 
-double trajectory_sample_count(double duration, double dt) {
-  const double steps = std::floor(duration / dt + 1e-9);
-  return steps + 1 + (duration - steps * dt > 1e-12 ? 1 : 0);
+namespace {
+// Samples at k * dt for k = 0 .. steps, plus the end time when it is not one of them.
+struct SampleGrid {
+  double steps = 0;
+  bool end = false;
+  double count() const { return steps + 1 + (end ? 1 : 0); }
+};
+
+SampleGrid sample_grid(double duration, double dt) {
+  SampleGrid g;
+  g.steps = std::floor(duration / dt + 1e-9);
+  g.end = duration - g.steps * dt > 1e-12;
+  return g;
 }
+}  // namespace
+
+double trajectory_sample_count(double duration, double dt) { return sample_grid(duration, dt).count(); }
 
 Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, double dt) {
   if (!(dt > 0)) dt = plan.request.dt;
@@ -90,16 +103,15 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
   const double T = plan.duration();
   Trajectory traj;
   traj.dt = dt;
-  const double steps = std::floor(T / dt + 1e-9);
-  if (!(steps < 5e7)) {
+  const SampleGrid grid = sample_grid(T, dt);
+  if (!(grid.steps < 5e7)) {
     std::ostringstream m;
     m << "dt = " << dt << " s gives too many samples for a plan of " << T << " s (at most 5e7)";
     throw Error(m.str());
   }
-  const std::size_t count = static_cast<std::size_t>(steps) + 1;
-  std::vector<double> times(count);
-  for (std::size_t k = 0; k < count; ++k) times[k] = static_cast<double>(k) * dt;
-  if (T - times.back() > 1e-12) times.push_back(T);  // the end pose is always sampled
+  std::vector<double> times(static_cast<std::size_t>(grid.count()));
+  for (std::size_t k = 0; k < times.size(); ++k) times[k] = static_cast<double>(k) * dt;
+  if (grid.end) times.back() = T;  // the end pose is always sampled
   traj.allocate(times.size(), n);  // one contiguous block for every sample's fingers
 
   const ChartDomain domain = object.domain();
