@@ -88,7 +88,8 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--timing", o->job.timing, "time scaling of every flow: quintic | cubic")->capture_default_str();
   cmd->add_option("--fit", o->job.fit, "scale the object to the hand: auto (meshes only) | on | off")->capture_default_str();
   cmd->add_option("--chart", o->job.chart,
-                  "where a mesh's (u, v) come from: auto | texture | radial | spherical | parameterization")
+                  "where a mesh's (u, v) come from: auto (texture, radial, else an atlas) | texture | radial | spherical | "
+                  "parameterization | atlas")
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();
   cmd->add_option("--time-limit", o->job.time_limit, "seconds the planner may search before it gives up")->capture_default_str();

@@ -34,6 +34,19 @@ ChartDomain Object::chart_domain(int chart) const {
   return domain();
 }
 
+std::vector<int> Object::charts_at(const SurfaceCoords& coords) const {
+  check_chart_id(*this, coords.chart);
+  return {coords.chart};
+}
+
+SurfaceCoords Object::convert(const SurfaceCoords& coords, int to) const {
+  check_chart_id(*this, coords.chart);
+  check_chart_id(*this, to);
+  if (to != coords.chart)
+    throw Error(name() + ": the point is in chart " + std::to_string(coords.chart) + ", not in chart " + std::to_string(to));
+  return coords;
+}
+
 SurfaceCoords normalize_coords(const ChartDomain& d, SurfaceCoords c) {
   auto fail = [](const char* name, double value, double lo, double hi) {
     std::ostringstream msg;

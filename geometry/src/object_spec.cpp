@@ -54,7 +54,7 @@ std::unique_ptr<Object> make_object(const std::string& spec, const std::string& 
   const std::string args = has_args ? spec.substr(colon + 1) : std::string();
 
   const bool analytic = head == "egg" || head == "peanut" || head == "sphere" || head == "ellipsoid";
-  if (analytic && mesh_options.chart != ChartSource::automatic)
+  if (analytic && mesh_options.chart != ChartSource::automatic && mesh_options.chart != ChartSource::automatic_atlas)
     throw Error("object '" + spec + "': chart source '" + chart + "' applies to meshes only; " + head +
                 " has its own (u, v) chart (use auto)");
   if (head == "egg" || head == "peanut") {

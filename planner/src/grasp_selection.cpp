@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 #include <numeric>
 
 #include "strata/geometry/error.hpp"
@@ -26,8 +27,10 @@ constexpr double kMaxTipGap = 2 * kLengthResolution;  // and at most half the li
 constexpr int kMaxTipSplits = 12;
 // Relocation staircase (surface-spread candidates): one waypoint every this much in space.
 constexpr double kChordStep = 2 * kLengthResolution;
-// Heights a relocation path is tried at, in units of the requested lift height.
-constexpr double kLiftHeightFactors[] = {1.0, 1.6};
+// Heights a relocation path is tried at, in units of the requested lift height. The highest
+// clears the distal links over edges and ridges (fandisk on its atlas: 35.8 % -> 75.8 % of a
+// full turn); tried only where the lower ones fail, so plans that were found stay the same.
+constexpr double kLiftHeightFactors[] = {1.0, 1.6, 2.5};
 // The stretch of a leg (duration floor) is measured on chords at most this long (halving at most
 // kMaxStretchSplits times): high above a mesh the lifted surface bends at every edge, and longer
 // chords missed a third of the stretch (cow.off at h = 0.2: tips at 5.4 for a cap of 4).
@@ -35,6 +38,18 @@ constexpr double kStretchGap = 0.1 * kLengthResolution;
 constexpr int kMaxStretchSplits = 16;
 // Rounds of the graded search (initial_grasp with thorough = true).
 constexpr int kWideRounds = 8;
+// On an atlas: the charts holding both contacts that a relocation path is tried in, at most.
+constexpr std::size_t kMaxPathCharts = 3;
+
+// The sample with its (u, v) in chart `chart` (the same surface point, Object::convert).
+SurfaceSample relabelled(const PlannerContext& ctx, const SurfaceSample& s, int chart) {
+  if (s.chart == chart) return s;
+  const SurfaceCoords c = ctx.object.convert({s.uv.x(), s.uv.y(), 0, s.chart}, chart);
+  SurfaceSample out = s;
+  out.uv = Vec2(c.u, c.v);
+  out.chart = chart;
+  return out;
+}
 
 // Ranking of candidates: more room, then more margin, then the lower candidate index (a
 // total order, so a ranking never depends on which other candidates were scored).
@@ -236,11 +251,11 @@ class LazyCandidates {
 // The z at which the fingertip centre lifted from `from` is lift_height (plus its radius) away
 // from the object: lift_height itself where lift(u, v, z) moves along the true normal (analytic
 // surfaces), more where a mesh's smooth lift moves along interpolated vertex normals.
-double lift_to_height(const PlannerContext& ctx, int finger, const Vec2& from) {
+double lift_to_height(const PlannerContext& ctx, int finger, const SurfaceSample& from) {
   const double h = ctx.request.lift_height, rho = ctx.hand.fingers[static_cast<std::size_t>(finger)].tip_radius;
   double z = h;
   for (int k = 0; k < 4; ++k) {
-    const double d = ctx.object.project(ctx.tip(finger, from, z), ProjectionMode::closest).coords.z - rho;
+    const double d = ctx.object.project(ctx.tip(finger, from.uv, z, from.chart), ProjectionMode::closest).coords.z - rho;
     if (!(d > 0) || d >= h * (1 - 1e-9)) break;
     z = std::min(2 * h, z * (h / d) * (1 + 1e-6));
   }
@@ -249,11 +264,31 @@ double lift_to_height(const PlannerContext& ctx, int finger, const Vec2& from) {
 
 namespace {
 
+// The charts holding both samples' surface points, the finger's own first (no relabelling),
+// then the target's, then the others ascending; at most kMaxPathCharts. {from.chart} when both
+// are in it already (every one-chart object).
+std::vector<int> shared_charts(const PlannerContext& ctx, const SurfaceSample& from, const SurfaceSample& to) {
+  if (from.chart == to.chart) return {from.chart};
+  const std::vector<int> a = ctx.object.charts_at({from.uv.x(), from.uv.y(), 0, from.chart});
+  const std::vector<int> b = ctx.object.charts_at({to.uv.x(), to.uv.y(), 0, to.chart});
+  std::vector<int> both;
+  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(both));
+  std::stable_partition(both.begin(), both.end(), [&](int c) { return c == to.chart; });
+  std::stable_partition(both.begin(), both.end(), [&](int c) { return c == from.chart; });
+  if (both.size() > kMaxPathCharts) both.resize(kMaxPathCharts);
+  return both;
+}
+
+// The two legs of an L-shaped path from a to b in chart c: u then v, or v then u.
+std::vector<ChartLeg> l_shape(int chart, const Vec2& a, const Vec2& b, bool u_first) {
+  const Vec2 corner = u_first ? Vec2(b.x(), a.y()) : Vec2(a.x(), b.y());
+  return {{chart, a, corner, {}}, {chart, corner, b, {}}};
+}
+
 // The relocation path of check_relocation_path with the fingertip lifted to h.
 RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
                               const SurfaceSample& from_sample, const SurfaceSample& to_sample,
                               const std::vector<JointVec>* others, double h) {
-  const Vec2 from = from_sample.uv, to_in = to_sample.uv;
   const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(finger)];
   // A free finger carries no load: its path only needs half the margin (but stays inside the limits).
   const double margin = 0.5 * ctx.request.joint_margin;
@@ -262,28 +297,21 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
   // tip must be at h/2 plus that way): samples at most h/4 apart leave a tip at height h a
   // slack of h/4 (at h/2 apart, tips at 0.96 h failed: bunny00, fandisk).
   const double max_gap = std::min(kMaxTipGap, 0.25 * ctx.request.lift_height);
-  Vec2 to = to_in;
-  if (ctx.domain.v_periodic) {  // go the shortest way round in v
-    const double period = ctx.domain.v_max - ctx.domain.v_min;
-    to.y() = from.y() + std::remainder(to_in.y() - from.y(), period);
-  }
   RelocationPath best;
-  best.to = to;
   const int nz = std::max(2, static_cast<int>(std::ceil(h / kLengthResolution)));
-  // Follows the path lift - chart legs through `corners` (each differing from the previous point
-  // in one coordinate) at height h - put down. The chart legs are sampled every chart
-  // resolution, and where two samples are more than kMaxTipGap apart in space (a chart that
+  // Follows the path lift - chart legs - put down at height h. The chart legs are sampled every
+  // chart resolution, and where two samples are more than kMaxTipGap apart in space (a chart that
   // squeezes much surface into little (u, v), as disk parameterisations of closed meshes do)
   // the interval is halved until they are not, so that IK is checked densely in space; the
   // largest |d tip| / |d(u, v)| between each two IK samples makes the leg's stretch profile
   // (its timing, leg_timing.hpp). Keeps the path if it is feasible and has more margin than the
   // best so far.
-  auto try_path = [&](const std::vector<Vec2>& corners) {
+  auto follow_path = [&](std::vector<ChartLeg> legs) {
     std::vector<Vec3> tips;
     tips.reserve(static_cast<std::size_t>(2 * nz + 64));
-    for (int k = 0; k < nz; ++k) tips.push_back(ctx.tip(finger, from, h * (k + 1) / nz));
-    std::vector<std::vector<StretchSample>> stretch(corners.size());
-    auto leg = [&](const Vec2& a, const Vec2& b, int n, std::vector<StretchSample>& leg_stretch) {
+    for (int k = 0; k < nz; ++k) tips.push_back(ctx.tip(finger, from_sample.uv, h * (k + 1) / nz, from_sample.chart));
+    auto leg = [&](ChartLeg& g, int n) {
+      const Vec2 a = g.start, b = g.end;
       const double length = (b - a).norm();
       // |d tip| / |d(u, v)| over (t0, t1]: the chord's, refined by halving (lifts only, no IK)
       // while the chord is longer than kStretchGap, so that a stretch concentrated inside the
@@ -291,33 +319,30 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
       auto stretch_of = [&](auto&& self, double t0, double t1, const Vec3& p0, const Vec3& p1, int depth) -> double {
         if (depth >= kMaxStretchSplits || (p1 - p0).norm() <= kStretchGap) return (p1 - p0).norm() / ((t1 - t0) * length);
         const double tm = 0.5 * (t0 + t1);
-        const Vec3 pm = ctx.tip(finger, a + (b - a) * tm, h);
+        const Vec3 pm = ctx.tip(finger, a + (b - a) * tm, h, g.chart);
         return std::max(self(self, t0, tm, p0, pm, depth + 1), self(self, tm, t1, pm, p1, depth + 1));
       };
       // Splits the parameter interval (t0, t1] whose end tips are p0 and p1, appending its tips.
       auto split = [&](auto&& self, double t0, double t1, const Vec3& p0, const Vec3& p1, int depth) -> void {
         if (depth < kMaxTipSplits && (p1 - p0).norm() > max_gap) {
           const double tm = 0.5 * (t0 + t1);
-          const Vec3 pm = ctx.tip(finger, a + (b - a) * tm, h);
+          const Vec3 pm = ctx.tip(finger, a + (b - a) * tm, h, g.chart);
           self(self, t0, tm, p0, pm, depth + 1);
           self(self, tm, t1, pm, p1, depth + 1);
           return;
         }
-        if (length > 0) leg_stretch.push_back({t1, stretch_of(stretch_of, t0, t1, p0, p1, 0)});
+        if (length > 0) g.stretch.push_back({t1, stretch_of(stretch_of, t0, t1, p0, p1, 0)});
         tips.push_back(p1);
       };
       for (int j = 1; j <= n; ++j) {
         const Vec3 p0 = tips.back();
-        const Vec3 p1 = ctx.tip(finger, a + (b - a) * (double(j) / n), h);
+        const Vec3 p1 = ctx.tip(finger, a + (b - a) * (double(j) / n), h, g.chart);
         split(split, double(j - 1) / n, double(j) / n, p0, p1, 0);
       }
     };
-    Vec2 at = from;
-    for (std::size_t k = 0; k < corners.size(); ++k) {
-      leg(at, corners[k], ctx.chart_samples((corners[k] - at).norm()), stretch[k]);
-      at = corners[k];
-    }
-    for (int k = 0; k < nz; ++k) tips.push_back(ctx.tip(finger, to, h * (1.0 - double(k + 1) / nz)));
+    for (ChartLeg& g : legs) leg(g, ctx.chart_samples((g.end - g.start).norm()));
+    const ChartLeg& last = legs.back();
+    for (int k = 0; k < nz; ++k) tips.push_back(ctx.tip(finger, last.end, h * (1.0 - double(k + 1) / nz), last.chart));
     // The tip centre keeps half the lift height (plus its radius) from the object on the chart
     // legs; the lift and put-down (the first and last nz targets) leave and reach the surface.
     const int legs_end = static_cast<int>(tips.size()) - nz;
@@ -347,37 +372,60 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
                            [&](int k) { return pose.apply(tips[static_cast<std::size_t>(k)]); }, margin, accept);
     if (t.ok && (!best.ok || t.min_margin > best.min_margin)) {
       best.ok = true;
-      best.u_first = corners.front().y() == from.y();
       best.min_margin = t.min_margin;
       best.height = h;
       best.q_end = t.q;
-      best.corners = corners;
-      best.stretch = stretch;
+      best.legs = std::move(legs);
     }
   };
-  // u then v, or v then u.
-  for (bool u_first : {true, false}) try_path({u_first ? Vec2(to.x(), from.y()) : Vec2(from.x(), to.y()), to});
-  if (best.ok || ctx.candidate_source != CandidateSource::surface_spread) return best;
+  // A leg that leaves its chart's image (PlannerContext::lift throws) makes the path infeasible.
+  auto try_path = [&](std::vector<ChartLeg> legs) {
+    try {
+      follow_path(std::move(legs));
+    } catch (const Error&) {
+    }
+  };
+  // In each chart holding both contacts (on an atlas, relabelled into it): u then v, or v then u.
+  for (const int chart : shared_charts(ctx, from_sample, to_sample)) {
+    const Vec2 from = relabelled(ctx, from_sample, chart).uv;
+    Vec2 to = relabelled(ctx, to_sample, chart).uv;
+    if (const ChartDomain& domain = ctx.chart_domain(chart); domain.v_periodic) {  // the shortest way round in v
+      const double period = domain.v_max - domain.v_min;
+      to.y() = from.y() + std::remainder(to.y() - from.y(), period);
+    }
+    for (bool u_first : {true, false}) try_path(l_shape(chart, from, to, u_first));
+    if (best.ok) return best;
+  }
+  if (ctx.candidate_source != CandidateSource::surface_spread) return best;
   // On a chart that squeezes the surface, both L-shaped paths often sweep over far parts of the
-  // object (docs/planner.md). Then: a staircase along the surface, through the (u, v) of the
-  // closest points to the straight segment between the two contacts (one every kChordStep in
-  // space), each step u then v; small in (u, v), so it stays near the surface between them.
-  const Vec3 p0 = ctx.surface(from).point, p1 = ctx.surface(to).point;
+  // object (docs/planner.md); on an atlas, far contacts share no chart. Then: a staircase along
+  // the surface, through the (u, v) of the closest points to the straight segment between the
+  // two contacts (one every kChordStep in space), each step u then v; small in (u, v), so it
+  // stays near the surface between them. On an atlas each step runs in a chart holding both its
+  // ends (the current one if it can), relabelled while lifted.
+  const Vec3 p0 = from_sample.point, p1 = to_sample.point;
   const int steps = std::max(2, static_cast<int>(std::ceil((p1 - p0).norm() / kChordStep)));
-  std::vector<Vec2> corners;
-  Vec2 at = from;
+  std::vector<ChartLeg> legs;
+  SurfaceSample at = from_sample, target = to_sample;
+  if (const ChartDomain& domain = ctx.chart_domain(from_sample.chart); domain.v_periodic && target.chart == at.chart)
+    target.uv.y() = at.uv.y() + std::remainder(target.uv.y() - at.uv.y(), domain.v_max - domain.v_min);
   for (int k = 1; k <= steps; ++k) {
-    Vec2 w = to;
+    SurfaceSample w = target;
     if (k < steps) {
       const Projection pr = ctx.object.project(p0 + (p1 - p0) * (double(k) / steps), ProjectionMode::closest);
       if (!pr.has_uv) return best;
-      w = Vec2(pr.coords.u, pr.coords.v);
+      w.uv = Vec2(pr.coords.u, pr.coords.v);
+      w.chart = pr.coords.chart;
     }
-    if (w.x() != at.x()) corners.emplace_back(w.x(), at.y());
-    if (w.y() != at.y()) corners.push_back(w);
+    const std::vector<int> charts = shared_charts(ctx, at, w);
+    if (charts.empty()) return best;
+    at = relabelled(ctx, at, charts.front());
+    w = relabelled(ctx, w, charts.front());
+    for (const ChartLeg& g : l_shape(w.chart, at.uv, w.uv, true))
+      if (g.end != g.start) legs.push_back(g);
     at = w;
   }
-  if (!corners.empty()) try_path(corners);
+  if (!legs.empty()) try_path(legs);
   return best;
 }
 
@@ -389,7 +437,7 @@ RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, cons
   // The requested height first; if no path clears the object there, a higher one: over a
   // recess or between protrusions the fingertip at height h comes closer than h/2 to the object,
   // higher up the smoothed lift keeps more of its height (docs/planner.md, "Relocation").
-  const double h = lift_to_height(ctx, finger, from_sample.uv);
+  const double h = lift_to_height(ctx, finger, from_sample);
   RelocationPath path;
   for (const double factor : kLiftHeightFactors) {
     path = path_at_height(ctx, finger, pose, q_start, from_sample, to_sample, others, factor * h);
@@ -413,9 +461,9 @@ GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& po
       const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(i)];
       const Vec2 uv = req.initial_contacts[static_cast<std::size_t>(i)];
       normalize_coords(ctx.domain, {uv.x(), uv.y(), 0});  // throws naming the bad coordinate
-      g.contacts[static_cast<std::size_t>(i)] = ctx.surface(uv);
+      g.contacts[static_cast<std::size_t>(i)] = ctx.surface(uv, 0);
       double m = 0;
-      if (!ik_step(f, poses[0].apply(ctx.tip(i, uv, 0)), f.q_home, req.joint_margin, g.q[static_cast<std::size_t>(i)],
+      if (!ik_step(f, poses[0].apply(ctx.tip(i, uv, 0, 0)), f.q_home, req.joint_margin, g.q[static_cast<std::size_t>(i)],
                    m, kInf))
         throw Error("initial contact (" + std::to_string(uv.x()) + ", " + std::to_string(uv.y()) + ") of finger " +
                     std::to_string(i + 1) + " (" + f.name + ") is not reachable within its joint limits with margin " +
@@ -443,7 +491,7 @@ GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& po
     // only its foot point's (u, v) is wanted here (both modes share the chart).
     const Projection pr = ctx.object.project(poses[0].R.transpose() * (homes[static_cast<std::size_t>(i)] - poses[0].p),
                                              ProjectionMode::closest);
-    if (pr.has_uv) c.push_back(ctx.surface(Vec2(pr.coords.u, pr.coords.v)));
+    if (pr.has_uv) c.push_back(ctx.surface(Vec2(pr.coords.u, pr.coords.v), pr.coords.chart));
     c.insert(c.end(), ctx.candidates.begin(), ctx.candidates.end());
     lazy.emplace_back(ctx, i, f.q_home, poses, std::move(c));
     if (lazy.back().best_room() < 0)
@@ -693,7 +741,8 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
       if (path_ok[c] != 1) continue;
       RelocationChoice choice;
       choice.target = ctx.candidates[c];
-      choice.target.uv = paths[c].to;  // unwrapped
+      choice.target.uv = paths[c].legs.back().end;  // unwrapped, in the last leg's chart
+      choice.target.chart = paths[c].legs.back().chart;
       choice.path = paths[c];
       choice.candidate = static_cast<int>(c);
       // The caller compares the room with staying: report it exactly (rescore if it was capped).

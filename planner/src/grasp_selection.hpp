@@ -22,25 +22,31 @@ struct CandidateScore {
 CandidateScore score_candidate(const PlannerContext& ctx, int finger, const JointVec& q_ref,
                                const std::vector<Pose>& poses, const SurfaceSample& candidate, int cap);
 
+/// One move of a relocation path at height h: one coordinate of chart `chart` from start to end
+/// (they differ in u or in v only). On an atlas consecutive legs may be in different charts:
+/// the fingertip's (u, v) are relabelled between them, at the same point (Object::convert).
+struct ChartLeg {
+  int chart = 0;
+  Vec2 start = Vec2::Zero(), end = Vec2::Zero();
+  /// |d fingertip| / |d(u, v)| sampled between consecutive IK samples (object frame): the
+  /// leg's timing (leg_timing.hpp).
+  std::vector<StretchSample> stretch;
+};
+
 /// The lift - move u - move v - put down path of a relocation (or v before u, or a staircase of
 /// such moves), checked by IK.
 struct RelocationPath {
   bool ok = false;
-  bool u_first = true;
-  Vec2 to = Vec2::Zero();  ///< destination with v unwrapped next to the start (shortest way round)
   double min_margin = 0;
   /// The z the fingertip lifts to: the request's lift height h, raised where the lift is not
   /// along the true normal (a mesh's interpolated normals) so that the tip really is h away
   /// from the object at the top of the lift.
   double height = 0;
   JointVec q_end = JointVec::Zero();
-  /// Points at height h the fingertip goes through after lifting, in order (the last is `to`),
-  /// each differing from the previous one in u or in v only: {corner, to} for the L-shaped
-  /// paths, more for a staircase (surface-spread candidates, docs/planner.md).
-  std::vector<Vec2> corners;
-  /// Per chart leg (to corners[k]): |d fingertip| / |d(u, v)| sampled between consecutive IK
-  /// samples (object frame), the leg's timing (leg_timing.hpp).
-  std::vector<std::vector<StretchSample>> stretch;
+  /// The moves at height h after the lift, in order: two for the L-shaped paths, more for a
+  /// staircase (surface-spread candidates, docs/planner.md). The last one ends at the new
+  /// contact, in its chart (with v unwrapped next to the start: the shortest way round).
+  std::vector<ChartLeg> legs;
 };
 
 /// Checks the relocation of finger from `from` to `to` at pose (object still), starting at q_start.

@@ -52,7 +52,7 @@ Projection ScaledObject::project_near(const Vec3& p, const Projection& previous,
 Lifted ScaledObject::lift(const SurfaceCoords& coords, ProjectionMode mode) const {
   SurfaceCoords c = coords;
   c.z /= scale_;
-  Lifted l = inner_->lift(c, mode);
+  Lifted l = inner_->lift(c, mode);  // uv_distance is in chart units: unscaled
   l.point = scale_ * (l.point - center_);
   l.surface_point = scale_ * (l.surface_point - center_);
   return l;

@@ -20,6 +20,7 @@ PlanState evaluate_segment(const Plan& plan, int k, double t) {
   PlanState out;
   out.segment = k;
   out.x = s.x0;
+  out.charts = s.charts;
   out.xdot = Eigen::VectorXd::Zero(s.x0.size());
   out.x[s.coordinate] = s.start + s.delta * sv.s;
   if (T > 0) out.xdot[s.coordinate] = s.delta * sv.ds / T;
@@ -33,6 +34,7 @@ PlanState evaluate(const Plan& plan, double t) {
   if (plan.segments.empty()) {
     PlanState out;
     out.x = plan.initial_state;
+    out.charts = plan.initial_charts;
     out.xdot = Eigen::VectorXd::Zero(plan.initial_state.size());
     out.R = plan.initial_rotation;
     return out;

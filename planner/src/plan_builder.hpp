@@ -18,6 +18,7 @@ class PlanBuilder {
   PlanBuilder(Plan& plan, const PlannerContext& ctx) : plan_(plan), ctx_(ctx), fsys_(ctx.fingers) {}
 
   Eigen::VectorXd x;
+  std::vector<int> charts;  ///< chart of each finger's (u, v) (Segment::charts)
   Mat3 R = Mat3::Identity();
   std::vector<JointVec> q;
   double t = 0;
@@ -28,16 +29,18 @@ class PlanBuilder {
   struct Snapshot {
     std::size_t segments = 0, relocations = 0;
     Eigen::VectorXd x;
+    std::vector<int> charts;
     Mat3 R = Mat3::Identity();
     std::vector<JointVec> q;
     double t = 0;
   };
-  Snapshot snapshot() const { return {plan_.segments.size(), plan_.relocations.size(), x, R, q, t}; }
+  Snapshot snapshot() const { return {plan_.segments.size(), plan_.relocations.size(), x, charts, R, q, t}; }
   /// Drops what was added after `s` and returns to its state.
   void restore(const Snapshot& s) {
     plan_.segments.resize(s.segments);
     plan_.relocations.resize(s.relocations);
     x = s.x;
+    charts = s.charts;
     R = s.R;
     q = s.q;
     t = s.t;
@@ -59,6 +62,7 @@ class PlanBuilder {
     s.step = step;
     s.relocation = relocation;
     s.x0 = x;
+    s.charts = charts;
     s.R0 = R;
     s.q0 = q;
     plan_.segments.push_back(std::move(s));
@@ -66,6 +70,14 @@ class PlanBuilder {
     if (coordinate >= 3 && coordinate < 6) R = axis_rotation(coordinate - 3, delta) * R;  // palm-frame ω
     q = q_end;
     t = plan_.segments.back().t1;
+  }
+
+  /// Relabels finger i's (u, v) into chart `chart` (the same surface point: Object::convert);
+  /// not a flow, so it takes no time. Only a finger about to be relocated is relabelled.
+  void relabel(int finger, const Vec2& uv, int chart) {
+    x[finger_coordinate(finger, 0)] = uv.x();
+    x[finger_coordinate(finger, 1)] = uv.y();
+    charts[static_cast<std::size_t>(finger)] = chart;
   }
 
  private:

@@ -71,6 +71,8 @@ void write_plan_json(std::ostream& out, const Plan& plan, const Trajectory* traj
   for (int i = 0; i < plan.fingers; ++i)
     initial.push_back({plan.initial_state[finger_coordinate(i, 0)], plan.initial_state[finger_coordinate(i, 1)]});
   inputs["initial_contacts"] = initial;
+  const bool atlas = plan.chart_count > 1;
+  if (atlas) inputs["initial_charts"] = plan.initial_charts;
   inputs["initial_contacts_given"] = !r.initial_contacts.empty();
 
   json segments = json::array();
@@ -82,14 +84,17 @@ void write_plan_json(std::ostream& out, const Plan& plan, const Trajectory* traj
                         {"contacts", contacts},
                         {"input", coordinate_name(s.coordinate, plan.fingers)},
                         {"delta", s.delta}});
+    if (atlas) segments.back()["charts"] = s.charts;
   }
   json relocations = json::array();
-  for (const Relocation& rel : plan.relocations)
+  for (const Relocation& rel : plan.relocations) {
     relocations.push_back({{"finger", rel.finger + 1},
                            {"before_step", rel.before_step},
                            {"from", {rel.from.x(), rel.from.y()}},
                            {"to", {rel.to.x(), rel.to.y()}},
                            {"epsilon", rel.epsilon}});
+    if (atlas) relocations.back()["from_chart"] = rel.from_chart, relocations.back()["to_chart"] = rel.to_chart;
+  }
   const PlanSummary& s = plan.summary;
   json summary = {
       {"relocations", s.relocations},
@@ -115,18 +120,21 @@ void write_plan_json(std::ostream& out, const Plan& plan, const Trajectory* traj
   out << doc.dump(2) << '\n';
 }
 
-std::string trajectory_csv_header(int fingers) {
+std::string trajectory_csv_header(int fingers, bool charts) {
   std::string h = "t,p_x,p_y,p_z,phi_x,phi_y,phi_z,r11,r12,r13,r21,r22,r23,r31,r32,r33";
   for (int i = 1; i <= fingers; ++i) {
     const std::string s = std::to_string(i);
     h += ",u_" + s + ",v_" + s + ",z_" + s + ",contact_" + s + ",tip_" + s + "_x,tip_" + s + "_y,tip_" + s +
          "_z,q_" + s + "_1,q_" + s + "_2,q_" + s + "_3";
   }
+  if (charts)
+    for (int i = 1; i <= fingers; ++i) h += ",chart_" + std::to_string(i);
   return h;
 }
 
 void write_trajectory_csv(std::ostream& out, const Trajectory& traj) {
-  out << trajectory_csv_header(traj.fingers) << '\n';
+  const bool charts = traj.chart_count > 1;
+  out << trajectory_csv_header(traj.fingers, charts) << '\n';
   std::string line;
   for (const TrajectorySample& s : traj.samples) {
     line.clear();
@@ -143,6 +151,8 @@ void write_trajectory_csv(std::ostream& out, const Trajectory& traj) {
       for (int k = 0; k < 3; ++k) line += ',', put(line, f.tip[k]);
       for (int k = 0; k < 3; ++k) line += ',', put(line, f.q[k]);
     }
+    if (charts)
+      for (const FingerSample& f : s.fingers) line += ',' + std::to_string(f.chart);
     line += '\n';
     out << line;
   }

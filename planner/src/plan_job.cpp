@@ -60,7 +60,9 @@ PlanSetup prepare_plan(const PlanJob& job) {
   validate_request(request);
 
   setup.hand = job.hand.empty() ? default_hand() : load_hand(job.hand);
-  setup.object = make_object(job.object, job.chart, job.chart_cache);
+  // auto: a mesh's texture or radial chart, else its atlas, not a disk parameterisation (whose
+  // squeezed legs leave most relocations infeasible: docs/planner.md, "Atlases").
+  setup.object = make_object(job.object, job.chart == "auto" ? "auto-atlas" : job.chart, job.chart_cache);
   // The planner's own check sees the fitted wrapper only ("has no (u, v) chart"); the mesh knows
   // why it has none and what the user can supply instead.
   if (const auto* mesh = dynamic_cast<const MeshObject*>(setup.object.get()); mesh && !mesh->has_chart())

@@ -42,12 +42,17 @@ double default_lift_height(const Object& object) {
 }
 
 double grasp_epsilon(const Object& object, const std::vector<Vec2>& contacts, const PlanRequest& request) {
+  std::vector<SurfaceCoords> c;
+  for (const Vec2& uv : contacts) c.push_back({uv.x(), uv.y(), 0, 0});
+  return grasp_epsilon(object, c, request);
+}
+
+double grasp_epsilon(const Object& object, const std::vector<SurfaceCoords>& contacts, const PlanRequest& request) {
   require(object.has_chart(), "object '" + object.name() + "' has no (u, v) chart");
-  const ChartDomain d = object.domain();
   const Box3 b = object.bounds();
   std::vector<GraspContact> g;
-  for (const Vec2& uv : contacts) {
-    const Lifted l = object.lift(normalize_coords(d, {uv.x(), uv.y(), 0}), ProjectionMode::smooth);
+  for (const SurfaceCoords& c : contacts) {
+    const Lifted l = object.lift(normalize_coords(object.chart_domain(c.chart), {c.u, c.v, 0, c.chart}), ProjectionMode::smooth);
     g.push_back({l.point, l.normal});
   }
   GraspQualityOptions opt;
@@ -64,12 +69,6 @@ void check_inputs(const Object& object, const Hand& hand, const PlanRequest& req
   validate_hand(hand);
   require(object.has_chart(), "object '" + object.name() +
                                   "' has no (u, v) chart; the planner moves fingers in chart coordinates");
-  // Fingers relocate in one chart's (u, v); moving between the charts of an atlas (genus >= 1,
-  // several borders or components) is not planned yet (docs/planner.md, "Known limitations").
-  require(object.chart_count() == 1,
-          "object '" + object.name() + "' has an atlas of " + std::to_string(object.chart_count()) +
-              " charts; the planner relocates fingers within one (u, v) chart and cannot plan on it yet "
-              "(a closed genus-0 mesh gets one chart with --chart parameterization)");
   // No bound from the smooth shell's reach: a lifted fingertip follows lift(u, v, z) at any
   // height, and its clearance is checked with exact distances (collision.hpp), not assumed.
 }
@@ -95,7 +94,8 @@ std::string relocation_verdict(const Hand& hand) {
 
 }  // namespace
 
-std::vector<Vec2> choose_initial_grasp(const Object& object, const Hand& hand, const PlanRequest& request) {
+std::vector<SurfaceCoords> choose_initial_grasp_coords(const Object& object, const Hand& hand,
+                                                       const PlanRequest& request) {
   check_inputs(object, hand, request);
   const detail::CandidateSource first = detail::preferred_candidates(object.domain());
   detail::GraspChoice g;
@@ -108,8 +108,14 @@ std::vector<Vec2> choose_initial_grasp(const Object& object, const Hand& hand, c
       throw Error(e.what());
     }
   }
+  std::vector<SurfaceCoords> out;
+  for (const auto& s : g.contacts) out.push_back({s.uv.x(), s.uv.y(), 0, s.chart});
+  return out;
+}
+
+std::vector<Vec2> choose_initial_grasp(const Object& object, const Hand& hand, const PlanRequest& request) {
   std::vector<Vec2> out;
-  for (const auto& s : g.contacts) out.push_back(s.uv);
+  for (const SurfaceCoords& c : choose_initial_grasp_coords(object, hand, request)) out.emplace_back(c.u, c.v);
   return out;
 }
 
@@ -197,6 +203,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
   }
   plan.hand_name = hand.name;
   plan.fingers = n;
+  plan.chart_count = object.chart_count();
   plan.initial_rotation = Mat3::Identity();
   plan.goal_rotation = axis_angle_rotation(r.axis, r.angle) * plan.initial_rotation;
   plan.goal_position = r.translation;
@@ -212,10 +219,12 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
 
   PlanBuilder b(plan, ctx);
   b.x = Eigen::VectorXd::Zero(StateLayout::dim_for(n));
+  b.charts.assign(static_cast<std::size_t>(n), 0);
   for (int i = 0; i < n; ++i) {
-    b.x[finger_coordinate(i, 0)] = grasp.contacts[static_cast<std::size_t>(i)].uv.x();
-    b.x[finger_coordinate(i, 1)] = grasp.contacts[static_cast<std::size_t>(i)].uv.y();
+    const SurfaceSample& c = grasp.contacts[static_cast<std::size_t>(i)];
+    b.relabel(i, c.uv, c.chart);
   }
+  plan.initial_charts = b.charts;
   b.q = grasp.q;
   plan.initial_state = b.x;
   plan.initial_joints = b.q;

@@ -32,7 +32,6 @@ CandidateSource other_candidates(CandidateSource source) {
 }
 
 std::vector<SurfaceSample> surface_spread_samples(const Object& object, int count) {
-  const ChartDomain domain = object.domain();
   const Box3 b = object.bounds();
   const Vec3 centre = b.center();
   const double radius = 0.5 * b.diagonal();
@@ -75,10 +74,11 @@ std::vector<SurfaceSample> surface_spread_samples(const Object& object, int coun
   tbb::parallel_for(std::size_t{0}, picks.size(), [&](std::size_t k) {
     const Projection& p = *pool[picks[k]];
     try {
-      const SurfaceCoords c = normalize_coords(domain, {p.coords.u, p.coords.v, 0.0});
+      const SurfaceCoords c =
+          normalize_coords(object.chart_domain(p.coords.chart), {p.coords.u, p.coords.v, 0.0, p.coords.chart});
       const Lifted l = object.lift(c, ProjectionMode::smooth);
       if (!l.point.allFinite() || !l.normal.allFinite()) return;
-      out[k] = {Vec2(c.u, c.v), l.point, l.normal, contact_ball(object, l.point)};
+      out[k] = {Vec2(c.u, c.v), c.chart, l.point, l.normal, contact_ball(object, l.point)};
       ok[k] = 1;
     } catch (const Error&) {
     }
@@ -94,6 +94,7 @@ PlannerContext::PlannerContext(const Object& o, const Hand& h, const PlanRequest
     : object(o), hand(h), request(r), fingers(h.size()), candidate_source(source) {
   convex_ = o.convex();
   domain = o.domain();
+  for (int c = 0; c < o.chart_count(); ++c) domains_.push_back(o.chart_domain(c));
   const Box3 b = o.bounds();
   torque_scale = 0.5 * (b.hi - b.lo).maxCoeff();
   require(std::isfinite(torque_scale) && torque_scale > 0, "object '" + o.name() + "' has empty bounds");
@@ -115,35 +116,52 @@ PlannerContext::PlannerContext(const Object& o, const Hand& h, const PlanRequest
       const Vec2 uv(domain.u_min + (a + 0.5) / nu * (domain.u_max - domain.u_min),
                     domain.v_min + (c + 0.5) / nv * (domain.v_max - domain.v_min));
       try {
-        candidates.push_back(surface(uv));
+        candidates.push_back(surface(uv, 0));
       } catch (const Error&) {
       }
     }
 }
 
-SurfaceSample PlannerContext::surface(const Vec2& uv) const {
-  const SurfaceCoords c = normalize_coords(domain, {uv.x(), uv.y(), 0.0});
-  const Lifted l = object.lift(c, ProjectionMode::smooth);
-  // Not require(): the message (the object's name formats numbers) would be built on every call.
-  if (!l.point.allFinite() || !l.normal.allFinite()) throw Error("object '" + object.name() + "' lifted a non-finite point");
-  return {uv, l.point, l.normal, contact_ball(object, l.point)};
+const ChartDomain& PlannerContext::chart_domain(int chart) const {
+  if (chart == 0) return domain;
+  require(chart > 0 && chart < static_cast<int>(domains_.size()), "chart " + std::to_string(chart) + " does not exist");
+  return domains_[static_cast<std::size_t>(chart)];
 }
 
-Vec3 PlannerContext::tip(int finger, const Vec2& uv, double z) const {
-  const SurfaceCoords c =
-      normalize_coords(domain, {uv.x(), uv.y(), z + hand.fingers[static_cast<std::size_t>(finger)].tip_radius});
-  return object.lift(c, ProjectionMode::smooth).point;
+// A mesh chart clamps (u, v) outside its image to the nearest point of its border
+// (Lifted::uv_distance): a lift that stands still and then jumps, not a path on the surface.
+// Beyond rounding, the planner treats such (u, v) as outside the chart.
+constexpr double kMaxUvClamp = 1e-12;
+
+Lifted PlannerContext::lift(const Vec2& uv, double z, int chart) const {
+  const SurfaceCoords c = normalize_coords(chart_domain(chart), {uv.x(), uv.y(), z, chart});
+  Lifted l = object.lift(c, ProjectionMode::smooth);
+  if (l.uv_distance > kMaxUvClamp)
+    throw Error("(u, v) = (" + std::to_string(uv.x()) + ", " + std::to_string(uv.y()) + ") is outside the part of chart " +
+                std::to_string(chart) + "'s domain that the chart covers");
+  return l;
+}
+
+SurfaceSample PlannerContext::surface(const Vec2& uv, int chart) const {
+  const Lifted l = lift(uv, 0.0, chart);
+  // Not require(): the message (the object's name formats numbers) would be built on every call.
+  if (!l.point.allFinite() || !l.normal.allFinite()) throw Error("object '" + object.name() + "' lifted a non-finite point");
+  return {uv, chart, l.point, l.normal, contact_ball(object, l.point)};
+}
+
+Vec3 PlannerContext::tip(int finger, const Vec2& uv, double z, int chart) const {
+  return lift(uv, z + hand.fingers[static_cast<std::size_t>(finger)].tip_radius, chart).point;
 }
 
 namespace {
 
 std::vector<double> epsilon_key(const std::vector<SurfaceSample>& contacts, int edges) {
-  // A contact is fully determined by its (u, v) (the same (u, v) always lifts to the same
-  // point and normal), so the key is exact; the order of the contacts is part of it.
+  // A contact is fully determined by its chart and (u, v) (the same coordinates always lift to
+  // the same point and normal), so the key is exact; the order of the contacts is part of it.
   std::vector<double> key;
-  key.reserve(1 + 2 * contacts.size());
+  key.reserve(1 + 3 * contacts.size());
   key.push_back(edges);
-  for (const auto& s : contacts) key.push_back(s.uv.x()), key.push_back(s.uv.y());
+  for (const auto& s : contacts) key.push_back(s.chart), key.push_back(s.uv.x()), key.push_back(s.uv.y());
   return key;
 }
 

@@ -29,6 +29,7 @@ struct Pose {
 /// A contact candidate: chart coordinates, surface point and outward normal (object frame).
 struct SurfaceSample {
   Vec2 uv = Vec2::Zero();
+  int chart = 0;  ///< the chart uv refers to (SurfaceCoords::chart; 0 on a one-chart object)
   Vec3 point = Vec3::Zero();
   Vec3 normal = Vec3::Zero();
   FreeBall ball;  ///< a free ball tangent at the point (contact_ball): certifies the links near a fingertip there
@@ -101,7 +102,7 @@ class PlannerContext {
   const Hand& hand;
   const PlanRequest& request;
   int fingers = 0;
-  ChartDomain domain;
+  ChartDomain domain;       ///< chart 0's
   double torque_scale = 1;  ///< half the largest bounding-box edge
   double chart_span = 1;    ///< max(u span, v span): the chart's unit for sampling
   CandidateSource candidate_source = CandidateSource::chart_grid;
@@ -110,10 +111,15 @@ class PlannerContext {
   /// still force closure (4-edge screen), so that every finger stays relocatable.
   bool keep_relocatable = false;
 
-  /// Surface point and normal at (u, v) (smooth mode; v wrapped into the domain).
-  SurfaceSample surface(const Vec2& uv) const;
-  /// Fingertip centre of `finger` at (u, v, z) in the object frame: lift(u, v, z + tip radius).
-  Vec3 tip(int finger, const Vec2& uv, double z) const;
+  /// Domain of chart `chart` of the object (kept: the planner asks for it at every lift).
+  const ChartDomain& chart_domain(int chart) const;
+  /// Smooth-mode lift of (u, v, z) of chart `chart` (v wrapped into the domain). Throws
+  /// strata::Error where a mesh chart would clamp (u, v) (outside its image, Lifted::uv_distance).
+  Lifted lift(const Vec2& uv, double z, int chart) const;
+  /// Surface point and normal at (u, v) of chart `chart` (lift at z = 0).
+  SurfaceSample surface(const Vec2& uv, int chart) const;
+  /// Fingertip centre of `finger` at (u, v, z) of chart `chart` in the object frame: lift(u, v, z + tip radius).
+  Vec3 tip(int finger, const Vec2& uv, double z, int chart) const;
   /// Ferrari-Canny epsilon of these contacts (object frame) with `edges` cone edges. Memoised
   /// by (edges, contact (u, v)s): the same hold grasps recur across relocation attempts.
   double epsilon(const std::vector<SurfaceSample>& contacts, int edges) const;
@@ -155,6 +161,7 @@ class PlannerContext {
  private:
   /// Set if object.convex(): the checks certify with supporting planes (FingerPlanes).
   bool convex_ = false;
+  std::vector<ChartDomain> domains_;  ///< of every chart
   mutable std::mutex epsilon_mutex_;
   mutable std::map<std::vector<double>, double> epsilon_cache_;
 };

@@ -72,7 +72,9 @@ bool RelocationPhase::relocate(int i, int help) {
   rel.finger = i;
   rel.before_step = step_index_;
   rel.from = contacts_[fi].uv;
+  rel.from_chart = contacts_[fi].chart;
   rel.to = choice->target.uv;
+  rel.to_chart = choice->target.chart;
   rel.epsilon = eps;
   const int id = static_cast<int>(plan_.relocations.size());
   plan_.relocations.push_back(rel);
@@ -94,11 +96,11 @@ void RelocationPhase::append_flows(int i, const RelocationChoice& choice, int id
   const double h = choice.path.height;
   // Joints at each flow's end: IK branch closest to the previous flow's end (the path
   // check followed the same path densely, so this is the continuous branch).
-  auto joints_at = [&](const Vec2& uv, double z) {
+  auto joints_at = [&](const Vec2& uv, double z, int chart) {
     std::vector<JointVec> qs = b_.q;
     JointVec qn;
     double m = 0;
-    if (ik_step(ctx_.hand.fingers[fi], b_.pose().apply(ctx_.tip(i, uv, z)), b_.q[fi], -kInf, qn, m, kInf)) qs[fi] = qn;
+    if (ik_step(ctx_.hand.fingers[fi], b_.pose().apply(ctx_.tip(i, uv, z, chart)), b_.q[fi], -kInf, qn, m, kInf)) qs[fi] = qn;
     return qs;
   };
   const int zc = finger_coordinate(i, 2);
@@ -108,23 +110,24 @@ void RelocationPhase::append_flows(int i, const RelocationChoice& choice, int id
   // stretch is sampled (chords <= kStretchGap), and high above a mesh the sampled value can miss
   // some of it (cow.off at h = 0.2: 6.5 % measured).
   const LegTiming timing{r.time_scaling, r.chart_speed, kMaxFreeTipSpeed / 1.1, r.min_segment_duration};
-  b_.add(zc, h, holding, -1, id, joints_at(from, h));
-  // The chart legs (u then v, v then u, or a staircase): each moves one coordinate.
-  Vec2 at = from;
-  for (std::size_t k = 0; k < choice.path.corners.size(); ++k) {
-    const Vec2& next = choice.path.corners[k];
+  b_.add(zc, h, holding, -1, id, joints_at(from, h, b_.charts[fi]));
+  // The chart legs (u then v, v then u, or a staircase): each moves one coordinate. On an
+  // atlas a leg in another chart starts with the fingertip's (u, v) relabelled into it (the
+  // same point at the same height; no flow, no time).
+  for (const ChartLeg& g : choice.path.legs) {
+    if (g.chart != b_.charts[fi]) b_.relabel(i, g.start, g.chart);
+    const Vec2 &at = g.start, &next = g.end;
     const int axis = next.x() != at.x() ? 0 : 1;
     const double d = (next - at)[axis];
     double t = 0, moved = 0;
-    for (const LegPiece& piece : cut_leg(timing, d, choice.path.stretch[k])) {
+    for (const LegPiece& piece : cut_leg(timing, d, g.stretch)) {
       const bool last = piece.t == 1.0;
       const double dk = last ? d - moved : d * (piece.t - t);
-      b_.add(finger_coordinate(i, axis), dk, holding, -1, id, joints_at(last ? next : Vec2(at + (next - at) * piece.t), h),
-             piece.duration);
+      b_.add(finger_coordinate(i, axis), dk, holding, -1, id,
+             joints_at(last ? next : Vec2(at + (next - at) * piece.t), h, g.chart), piece.duration);
       moved += dk;
       t = piece.t;
     }
-    at = next;
   }
   std::vector<JointVec> q_down = b_.q;
   q_down[fi] = choice.path.q_end;

@@ -114,7 +114,9 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
   if (grid.end) times.back() = T;  // the end pose is always sampled
   traj.allocate(times.size(), n);  // one contiguous block for every sample's fingers
 
-  const ChartDomain domain = object.domain();
+  traj.chart_count = plan.chart_count;
+  std::vector<ChartDomain> domains;
+  for (int c = 0; c < object.chart_count(); ++c) domains.push_back(object.chart_domain(c));
   const std::size_t nseg = std::max<std::size_t>(1, plan.segments.size());
   // First sample of each segment (samples at a switch time belong to the segment that starts there).
   std::vector<std::size_t> first(nseg + 1, times.size());
@@ -134,6 +136,7 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
     const Segment* seg = plan.segments.empty() ? nullptr : &plan.segments[s];
     std::vector<JointVec> q = seg ? seg->q0 : plan.initial_joints;
     const Eigen::VectorXd& x0 = seg ? seg->x0 : plan.initial_state;
+    const std::vector<int>& charts = seg ? seg->charts : plan.initial_charts;
     const Mat3& R0 = seg ? seg->R0 : plan.initial_rotation;
     const int coordinate = seg ? seg->coordinate : -1;
     // The finger whose u, v or z this segment moves (-1: an object flow or an empty plan).
@@ -178,6 +181,7 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
         fs.u = x0[finger_coordinate(i, 0)];
         fs.v = x0[finger_coordinate(i, 1)];
         fs.z = x0[finger_coordinate(i, 2)];
+        fs.chart = fi < charts.size() ? charts[fi] : 0;
         if (is_moving) {
           const int which = StateLayout::which_of_index(coordinate);
           (which == 0 ? fs.u : which == 1 ? fs.v : fs.z) = value;
@@ -188,7 +192,8 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
         if (!is_moving && !first_sample) {
           x_obj = material[fi];
         } else {
-          const SurfaceCoords c = normalize_coords(domain, {fs.u, fs.v, fs.z + f.tip_radius});
+          const SurfaceCoords c = normalize_coords(domains.at(static_cast<std::size_t>(fs.chart)),
+                                                   {fs.u, fs.v, fs.z + f.tip_radius, fs.chart});
           x_obj = object.lift(c, ProjectionMode::smooth).point;
           if (!is_moving) material[fi] = x_obj;
         }

@@ -37,6 +37,8 @@ py::dict trajectory_arrays(const Trajectory& traj) {
   py::array_t<double> t(m), p({m, py::ssize_t(3)}), phi({m, py::ssize_t(3)}), R({m, py::ssize_t(3), py::ssize_t(3)}),
       u({m, n}), v({m, n}), z({m, n}), tip({m, n, py::ssize_t(3)}), q({m, n, py::ssize_t(3)});
   py::array_t<bool> contact({m, n});
+  py::array_t<int> chart({m, n});
+  int* pchart = chart.mutable_data();
   double *pt = t.mutable_data(), *pp = p.mutable_data(), *pphi = phi.mutable_data(), *pR = R.mutable_data(),
          *pu = u.mutable_data(), *pv = v.mutable_data(), *pz = z.mutable_data(), *ptip = tip.mutable_data(),
          *pq = q.mutable_data();
@@ -51,12 +53,12 @@ py::dict trajectory_arrays(const Trajectory& traj) {
     for (py::ssize_t i = 0; i < n; ++i) {
       const FingerSample& f = s.fingers[i];
       const py::ssize_t ki = k * n + i;
-      pu[ki] = f.u, pv[ki] = f.v, pz[ki] = f.z, pc[ki] = f.contact;
+      pu[ki] = f.u, pv[ki] = f.v, pz[ki] = f.z, pc[ki] = f.contact, pchart[ki] = f.chart;
       for (int a = 0; a < 3; ++a) ptip[3 * ki + a] = f.tip[a], pq[3 * ki + a] = f.q[a];
     }
   }
   return py::dict("t"_a = t, "p"_a = p, "phi"_a = phi, "R"_a = R, "u"_a = u, "v"_a = v, "z"_a = z,
-                  "contact"_a = contact, "tip"_a = tip, "q"_a = q);
+                  "contact"_a = contact, "chart"_a = chart, "tip"_a = tip, "q"_a = q);
 }
 
 // Any sequence of three numbers; the planner checks them as it checks the command line's.
@@ -107,7 +109,10 @@ trajectory   dict of NumPy arrays, trajectory.csv's columns (m samples, n finger
       .def_property_readonly("relocations", [](const PyPlan& p) { return py::object(p.document["relocations"]); })
       .def_property_readonly("summary", [](const PyPlan& p) { return py::object(p.document["summary"]); })
       .def_property_readonly("inputs", [](const PyPlan& p) { return py::object(p.document["inputs"]); })
-      .def_property_readonly("trajectory", [](const PyPlan& p) { return p.trajectory; })
+      .def_property_readonly("trajectory", [](const PyPlan& p) { return p.trajectory; },
+                             "trajectory.csv as NumPy arrays: t (m), p, phi (m, 3), R (m, 3, 3), u, v, z, contact "
+                             "and chart (m, fingers; chart: the chart of (u, v), 0 on one-chart objects), tip, q "
+                             "(m, fingers, 3)")
       .def("to_json", [](const PyPlan& p) { return plan_json(p.run); }, "The text of plan.json.")
       .def(
           "save",

@@ -117,8 +117,6 @@ INSTANTIATE_TEST_SUITE_P(
                       BadPlanValue{"angle_1e9_degrees", "--angle 1e9", "at most 10000"},
                       BadPlanValue{"angle_nan", "--angle nan", "--angle"},
                       // Not a limit, but the same rule: the line says why and what to supply.
-                      BadPlanValue{"mesh_with_an_atlas", "--object '" STRATA_MESH_DIR "/3torus.off'",
-                                   "charts; the planner relocates fingers within one (u, v) chart"},
                       BadPlanValue{"point_cloud", "--object '" STRATA_MESH_DIR "/b9.ply'",
                                    "a point cloud needs a surface reconstruction"}),
     [](const auto& info) { return info.param.name; });

@@ -99,8 +99,8 @@ inline PhysicalMeasures check_physical(const Plan& plan, const Trajectory& tr, c
     if (sg.relocation >= 0 && std::find(ids.begin(), ids.end(), sg.relocation) == ids.end()) ids.push_back(sg.relocation);
   m.relocations = static_cast<int>(ids.size());
   for (const Relocation& r : plan.relocations) {
-    const Lifted a = object.lift({r.from.x(), r.from.y(), 0}, ProjectionMode::smooth);
-    const Lifted b = object.lift({r.to.x(), r.to.y(), 0}, ProjectionMode::smooth);
+    const Lifted a = object.lift({r.from.x(), r.from.y(), 0, r.from_chart}, ProjectionMode::smooth);
+    const Lifted b = object.lift({r.to.x(), r.to.y(), 0, r.to_chart}, ProjectionMode::smooth);
     m.min_move = std::min(m.min_move, (a.point - b.point).norm());
   }
   EXPECT_GE(m.min_link_clearance, -eps) << "a link is inside the object at sample " << m.worst_sample << ", finger "

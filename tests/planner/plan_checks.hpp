@@ -61,16 +61,34 @@ inline InvariantMeasures check_plan_invariants(const Plan& p, const Trajectory& 
       EXPECT_EQ(std::find(s.contacts.begin(), s.contacts.end(), finger), s.contacts.end())
           << "segment " << k << " moves finger " << finger + 1 << " while it is in contact";
     }
+    EXPECT_EQ(static_cast<int>(s.charts.size()), n) << "segment " << k;
+    if (static_cast<int>(s.charts.size()) != n) return m;
     if (k + 1 < p.segments.size()) {
+      const Segment& next = p.segments[k + 1];
       Eigen::VectorXd x = s.x0;
       x[s.coordinate] += s.delta;
-      EXPECT_LT((x - p.segments[k + 1].x0).lpNorm<Eigen::Infinity>(), 1e-12) << "state jumps after segment " << k;
-      EXPECT_NEAR(s.t1, p.segments[k + 1].t0, 1e-12);
+      // A finger relabelled into another chart (an atlas) between the segments: only while it
+      // is free, and at the same point (lifted at its height in both charts); its (u, v) then
+      // differ, every other coordinate may not.
+      for (int i = 0; i < n && next.charts.size() == s.charts.size(); ++i) {
+        const std::size_t fi = static_cast<std::size_t>(i);
+        if (s.charts[fi] == next.charts[fi]) continue;
+        EXPECT_EQ(std::find(next.contacts.begin(), next.contacts.end(), i), next.contacts.end())
+            << "finger " << i + 1 << " relabelled in contact after segment " << k;
+        const int u = finger_coordinate(i, 0), v = u + 1, z = u + 2;
+        const Vec3 a = object.lift({x[u], x[v], x[z], s.charts[fi]}, ProjectionMode::smooth).point;
+        const Vec3 b = object.lift({next.x0[u], next.x0[v], next.x0[z], next.charts[fi]}, ProjectionMode::smooth).point;
+        EXPECT_LT((a - b).norm(), 1e-9 * object.bounds().diagonal()) << "relabelling moves finger " << i + 1;
+        x[u] = next.x0[u], x[v] = next.x0[v];
+      }
+      EXPECT_LT((x - next.x0).lpNorm<Eigen::Infinity>(), 1e-12) << "state jumps after segment " << k;
+      EXPECT_NEAR(s.t1, next.t0, 1e-12);
     }
     // Force closure whenever a finger is away (the request's cone, recomputed).
     if (static_cast<int>(s.contacts.size()) == n) continue;
-    std::vector<Vec2> uv;
-    for (int c : s.contacts) uv.emplace_back(s.x0[finger_coordinate(c, 0)], s.x0[finger_coordinate(c, 1)]);
+    std::vector<SurfaceCoords> uv;
+    for (int c : s.contacts)
+      uv.push_back({s.x0[finger_coordinate(c, 0)], s.x0[finger_coordinate(c, 1)], 0, s.charts[static_cast<std::size_t>(c)]});
     const double e = grasp_epsilon(object, uv, request);
     m.min_hold_epsilon = std::min(m.min_hold_epsilon, e);
     EXPECT_GE(e, request.min_epsilon * (1 - 1e-9)) << "segment " << k;

@@ -4,11 +4,13 @@
 // contacts on a small part of the surface (the map squeezes most of a closed mesh into little
 // of [0, 1]^2), and the initial-grasp ascent saw epsilon 0 everywhere. Now the candidates are
 // spread over the surface itself and the graded search finds the grasp (docs/planner.md).
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <random>
 
@@ -33,12 +35,14 @@ struct MeshTask {
   Trajectory trajectory;
 };
 
-const MeshTask& mesh_task(const std::string& file, double angle_deg) {
+// chart: as `strata plan --chart` ("auto": a disk parameterisation on a closed genus-0 mesh, an
+// atlas on every other).
+const MeshTask& mesh_task(const std::string& file, double angle_deg, const std::string& chart = "auto") {
   static std::map<std::string, std::unique_ptr<MeshTask>> cache;
-  auto& slot = cache[file + "@" + std::to_string(angle_deg)];
+  auto& slot = cache[file + "@" + std::to_string(angle_deg) + "@" + chart];
   if (!slot) {
     auto t = std::make_unique<MeshTask>();
-    t->object = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/" + file));
+    t->object = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/" + file, chart));
     t->request.angle = angle_deg * std::numbers::pi / 180;
     t->request.lift_height = default_lift_height(*t->object);
     t->plan = plan_manipulation(*t->object, strata::test::test_hand(), t->request);
@@ -48,9 +52,11 @@ const MeshTask& mesh_task(const std::string& file, double angle_deg) {
   return *slot;
 }
 
-void expect_planned(const std::string& file, double angle_deg) {
-  const MeshTask& t = mesh_task(file, angle_deg);
-  ASSERT_NE(t.object->name().find("chart parameterization"), std::string::npos) << t.object->name();
+// `kind`: what the object's name must say about its chart.
+void expect_planned(const std::string& file, double angle_deg, const std::string& chart = "auto",
+                    const std::string& kind = "chart parameterization") {
+  const MeshTask& t = mesh_task(file, angle_deg, chart);
+  ASSERT_NE(t.object->name().find(kind), std::string::npos) << t.object->name();
   const Plan& p = t.plan;
   EXPECT_GE(p.summary.relocations, 1);
   const auto m = strata::test::check_plan_invariants(p, t.trajectory, *t.object, strata::test::test_hand(), t.request, 3);
@@ -85,12 +91,14 @@ void expect_planned(const std::string& file, double angle_deg) {
 
 TEST(PlanParameterisedMesh, CowQuarterTurn) { expect_planned("cow.off", 90); }
 
-// The issue's task on cow.off: 360 degrees about [1 1 1] (since the gait search). Its chart legs
-// are cut into flows timed by their own stretch: the plan lasted 7669 s when each leg was one
-// flow timed by its largest stretch (three legs of 1800-2400 s), 103 s now.
+// The issue's task on cow.off: 360 degrees about [1 1 1], on the atlas that `strata plan` uses
+// (on the disk parameterisation the search runs out of budget since legs may no longer leave
+// the chart's image). Chart legs are cut into flows timed by their own stretch where that saves
+// time (on the disk chart the plan lasted 7669 s when each leg was one flow timed by its
+// largest stretch).
 TEST(PlanParameterisedMesh, CowFullTurn) {
-  expect_planned("cow.off", 360);
-  const Plan& p = mesh_task("cow.off", 360).plan;
+  expect_planned("cow.off", 360, "atlas", "atlas of");
+  const Plan& p = mesh_task("cow.off", 360, "atlas").plan;
   EXPECT_LT(p.summary.duration, 300.0);
   // Every flow of a cut leg is one input, and its pieces follow on without a jump.
   int cut = 0;
@@ -176,4 +184,67 @@ TEST(PlanParameterisedMesh, SurfaceSpreadCandidatesCoverTheSurface) {
   }
   // The latitude/longitude grid stays the first choice on the egg (its plan is unchanged).
   EXPECT_EQ(detail::preferred_candidates(make_object("egg")->domain()), detail::CandidateSource::chart_grid);
+}
+
+// Atlases (docs/planner.md, "Atlases"): every finger's (u, v) carry their chart, and a free
+// finger is relabelled into another chart of the atlas while lifted. check_plan_invariants checks
+// that a relabelling is only of a free finger and keeps its point (1e-9 of the diagonal), and
+// check_physical that the links stay out of the object.
+int relabellings(const Plan& p) {
+  int count = 0;
+  for (std::size_t k = 0; k + 1 < p.segments.size(); ++k)
+    for (std::size_t i = 0; i < p.segments[k].charts.size(); ++i)
+      count += p.segments[k].charts[i] != p.segments[k + 1].charts[i];
+  return count;
+}
+
+// elephant.off has genus 3: no single chart, an atlas of 82 (docs/mesh-charts.md).
+TEST(PlanAtlas, GenusThreeElephantQuarterTurn) {
+  expect_planned("elephant.off", 90, "auto", "atlas of");
+  const MeshTask& t = mesh_task("elephant.off", 90);
+  EXPECT_GT(t.plan.chart_count, 1);
+  // The realised samples carry the segment's labels.
+  for (const TrajectorySample& s : t.trajectory.samples)
+    for (const FingerSample& f : s.fingers) ASSERT_TRUE(f.chart >= 0 && f.chart < t.plan.chart_count);
+}
+
+// fandisk.off on its atlas turns fully round (on its disk parameterisation the search stops at
+// 75.5 %: docs/planner.md); its relocations change charts.
+TEST(PlanAtlas, FandiskFullTurn) {
+  expect_planned("fandisk.off", 360, "atlas", "atlas of");
+  const Plan& p = mesh_task("fandisk.off", 360, "atlas").plan;
+  EXPECT_GT(relabellings(p), 0);
+  std::printf("fandisk.off 360 deg on its atlas: %d relabellings\n", relabellings(p));
+}
+
+// The relabelling check is not vacuous: a relabelled finger whose (u, v) in the new chart are
+// off by 1 % of the chart is reported as moved.
+TEST(PlanAtlas, PlantedRelabellingThatMovesTheFingerFails) {
+  const MeshTask& t = mesh_task("fandisk.off", 360, "atlas");
+  Plan bad = t.plan;
+  bool planted = false;
+  for (std::size_t k = 0; k + 1 < bad.segments.size() && !planted; ++k)
+    for (std::size_t i = 0; i < bad.segments[k].charts.size() && !planted; ++i)
+      if (bad.segments[k].charts[i] != bad.segments[k + 1].charts[i]) {
+        // From the relabelling on, the finger's u in its new chart is shifted (the state stays
+        // continuous after it, so only the relabelling itself is wrong).
+        const int u = finger_coordinate(static_cast<int>(i), 0);
+        const double shift = bad.segments[k + 1].x0[u] > 0.5 ? -0.01 : 0.01;
+        for (std::size_t j = k + 1; j < bad.segments.size() && bad.segments[j].charts[i] == bad.segments[k + 1].charts[i]; ++j) {
+          bad.segments[j].x0[u] += shift;
+          if (bad.segments[j].coordinate == u) bad.segments[j].start += shift;
+        }
+        planted = true;
+      }
+  ASSERT_TRUE(planted) << "the plan has no relabelling";
+  ::testing::TestPartResultArray failures;
+  {
+    ::testing::ScopedFakeTestPartResultReporter reporter(
+        ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
+    strata::test::check_plan_invariants(bad, t.trajectory, *t.object, strata::test::test_hand(), t.request, 1000);
+  }
+  bool found = false;
+  for (int k = 0; k < failures.size(); ++k)
+    found |= std::string(failures.GetTestPartResult(k).message()).find("relabelling moves finger") != std::string::npos;
+  EXPECT_TRUE(found) << "the planted relabelling was not reported";
 }

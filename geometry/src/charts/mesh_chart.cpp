@@ -95,6 +95,7 @@ std::pair<double, Vec3> closest_in_triangle(const Tri& t, const Vec2& p) {
 
 ChartSource parse_chart_source(const std::string& name) {
   if (name == "auto") return ChartSource::automatic;
+  if (name == "auto-atlas") return ChartSource::automatic_atlas;
   if (name == "texture") return ChartSource::texture;
   if (name == "radial") return ChartSource::radial;
   if (name == "parameterization" || name == "parameterisation") return ChartSource::parameterization;
@@ -102,12 +103,13 @@ ChartSource parse_chart_source(const std::string& name) {
   if (name == "none") return ChartSource::none;
   if (name == "spherical") return ChartSource::spherical;
   throw Error("unknown chart source '" + name +
-              "': expected auto, texture, radial, spherical, parameterization, atlas or none");
+              "': expected auto, auto-atlas, texture, radial, spherical, parameterization, atlas or none");
 }
 
 const char* chart_source_name(ChartSource source) {
   switch (source) {
     case ChartSource::automatic: return "auto";
+    case ChartSource::automatic_atlas: return "auto-atlas";
     case ChartSource::texture: return "texture";
     case ChartSource::radial: return "radial";
     case ChartSource::parameterization: return "parameterization";

@@ -48,11 +48,12 @@ ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, Cha
     throw Error(label + ": no " + std::string(what) + " (u, v) chart: " + why);
   };
 
+  const bool automatic = request == ChartSource::automatic || request == ChartSource::automatic_atlas;
   if (request == ChartSource::none) {
     out.reason = label + ": the (u, v) chart was turned off (chart source none)";
     return out;
   }
-  if (request == ChartSource::texture || request == ChartSource::automatic) {
+  if (request == ChartSource::texture || automatic) {
     if (mesh.has_uv() && mesh.uv_domain) {
       try {
         out.chart.emplace(mesh, label);
@@ -66,7 +67,7 @@ ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, Cha
     }
     if (request == ChartSource::texture) explicit_failure("texture");
   }
-  if (request == ChartSource::radial || request == ChartSource::automatic) {
+  if (request == ChartSource::radial || automatic) {
     out.chart = try_build(radial_chart(mesh, report), label, why);
     if (out.chart) {
       out.source = ChartSource::radial;
@@ -90,7 +91,7 @@ ChartChoice choose_chart(const TriangleMesh& mesh, const MeshReport& report, Cha
     }
     if (request == ChartSource::parameterization) explicit_failure("parameterization");
   }
-  if (request == ChartSource::atlas || request == ChartSource::automatic) {
+  if (request == ChartSource::atlas || automatic) {
     auto atlas = std::make_shared<const MeshAtlas>(mesh, AtlasOptions{}, label);
     if (atlas->size() > 0) {
       out.atlas = std::move(atlas);

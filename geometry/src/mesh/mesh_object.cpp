@@ -204,6 +204,22 @@ ChartDomain MeshObject::chart_domain(int chart) const {
   return impl_->chart_of(chart).domain();
 }
 
+std::vector<int> MeshObject::charts_at(const SurfaceCoords& coords) const {
+  impl_->require_chart();
+  check_chart_id(*this, coords.chart);
+  if (!impl_->choice.atlas) return Object::charts_at(coords);
+  const SurfaceCoords c = normalize_coords(impl_->chart_of(coords.chart).domain(), coords);
+  return impl_->choice.atlas->charts_of(impl_->locate(c).face);
+}
+
+SurfaceCoords MeshObject::convert(const SurfaceCoords& coords, int to) const {
+  impl_->require_chart();
+  check_chart_id(*this, coords.chart);
+  check_chart_id(*this, to);
+  if (!impl_->choice.atlas) return Object::convert(coords, to);
+  return impl_->choice.atlas->convert(normalize_coords(impl_->chart_of(coords.chart).domain(), coords), to);
+}
+
 const SmoothShell& MeshObject::smooth_shell() const {
   std::call_once(impl_->shell_once,
                  [this] { impl_->shell = std::make_unique<SmoothShell>(impl_->projector.mesh()); });
@@ -257,7 +273,11 @@ Lifted MeshObject::lift(const SurfaceCoords& coords, ProjectionMode mode) const 
   check_chart_id(*this, coords.chart);
   const SurfaceCoords c = normalize_coords(impl_->chart_of(coords.chart).domain(), coords);
   const ChartLocation loc = impl_->locate(c);
-  if (mode == ProjectionMode::smooth) return smooth_shell().lift_far(loc.face, loc.barycentric, c.z);
+  if (mode == ProjectionMode::smooth) {
+    Lifted out = smooth_shell().lift_far(loc.face, loc.barycentric, c.z);
+    out.uv_distance = loc.uv_distance;
+    return out;
+  }
   const TriangleMesh& mesh = impl_->projector.mesh();
   const auto& f = mesh.faces[loc.face];
   const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &d = mesh.vertices[f[2]];
@@ -269,6 +289,7 @@ Lifted MeshObject::lift(const SurfaceCoords& coords, ProjectionMode mode) const 
   out.normal = n.normalized();
   out.point = out.surface_point + c.z * out.normal;
   out.face = loc.face;
+  out.uv_distance = loc.uv_distance;
   return out;
 }
 

@@ -21,9 +21,12 @@ struct CheckedChart;  // geometry/src/charts/mesh_chart.cpp
 
 /// Where a mesh's (u, v) chart comes from. automatic: texture, else radial, else parameterization,
 /// else an atlas of several charts (MeshAtlas), else none.
-enum class ChartSource { automatic, texture, radial, parameterization, atlas, none, spherical };
+/// automatic_atlas ("auto-atlas"): automatic without the disk parameterisation, so a closed
+/// genus-0 mesh without texture or radial chart gets an atlas of low-distortion charts (what
+/// `strata plan --chart auto` uses: docs/planner.md, "Atlases").
+enum class ChartSource { automatic, texture, radial, parameterization, atlas, none, spherical, automatic_atlas };
 
-/// "auto", "texture", "radial", "spherical", "parameterization", "atlas", "none" -> ChartSource; throws strata::Error otherwise.
+/// "auto", "auto-atlas", "texture", "radial", "spherical", "parameterization", "atlas", "none" -> ChartSource; throws strata::Error otherwise.
 ChartSource parse_chart_source(const std::string& name);
 /// The name parse_chart_source accepts.
 const char* chart_source_name(ChartSource source);
@@ -129,7 +132,8 @@ struct ChartChoice {
   std::string reason;                        ///< without chart: what is wrong and what to supply
 };
 
-/// Builds the chart for `request` (ChartSource::automatic: texture, radial, parameterization, atlas, in that order).
+/// Builds the chart for `request` (ChartSource::automatic: texture, radial, parameterization, atlas, in that order;
+/// automatic_atlas: texture, radial, atlas).
 /// An explicit source that cannot be built throws strata::Error with the reason; automatic falls back to
 /// no chart and stores a reason such as "elephant.off: genus 3 mesh has no (u, v) chart; supply ...".
 /// A disk parameterisation is read from `cache_folder` when an earlier run stored this mesh's there

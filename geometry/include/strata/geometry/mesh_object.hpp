@@ -46,6 +46,10 @@ class MeshObject final : public Object {
   /// 1 for a one-chart mesh, the atlas's size for an atlas, 0 without chart.
   int chart_count() const override;
   ChartDomain chart_domain(int chart) const override;
+  /// The atlas's charts holding the point's face (MeshAtlas::charts_of); {0} for one chart.
+  std::vector<int> charts_at(const SurfaceCoords& coords) const override;
+  /// MeshAtlas::convert; the identity for chart 0 of a one-chart mesh.
+  SurfaceCoords convert(const SurfaceCoords& coords, int to) const override;
   /// closest: exact closest point, (u, v) from the chart (has_uv false without one).
   /// smooth: SmoothShell::project; needs a chart and p inside the shell, else strata::Error.
   Projection project(const Vec3& p, ProjectionMode mode = ProjectionMode::closest) const override;

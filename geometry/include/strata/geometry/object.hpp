@@ -40,6 +40,14 @@ class Object {
   /// Domain of chart `chart`. Throws strata::Error for an id outside [0, chart_count()).
   virtual ChartDomain chart_domain(int chart) const;
 
+  /// The charts holding the surface point (u, v) of chart coords.chart (z ignored), ascending;
+  /// {coords.chart} on a one-chart object. Throws strata::Error for a bad id or (u, v).
+  virtual std::vector<int> charts_at(const SurfaceCoords& coords) const;
+
+  /// The same surface point in chart `to` (z unchanged): a relabelling, exact up to rounding
+  /// (MeshAtlas::convert). Throws strata::Error if the point is not in chart `to`.
+  virtual SurfaceCoords convert(const SurfaceCoords& coords, int to) const;
+
   /// Projection of p (object frame) onto the surface. Global in closest mode.
   virtual Projection project(const Vec3& p, ProjectionMode mode = ProjectionMode::closest) const = 0;
 

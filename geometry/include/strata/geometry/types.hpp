@@ -46,6 +46,10 @@ struct Lifted {
   Vec3 surface_point = Vec3::Zero();///< c(u, v)
   Vec3 normal = Vec3::Zero();       ///< outward unit normal at c(u, v)
   int face = -1;                    ///< mesh face, -1 on analytic surfaces
+  /// 0 where (u, v) is in the chart's covered domain; > 0 (the distance in the chart's units)
+  /// where a mesh chart clamped it to its nearest triangle (MeshChart::locate): a point outside
+  /// the chart's image, lifted from the nearest point of its border.
+  double uv_distance = 0;
 };
 
 /// Domain of a (u, v) chart. u in [u_min, u_max], v in [v_min, v_max).

@@ -20,6 +20,9 @@ class ScaledObject : public Object {
   ChartDomain domain() const override;
   int chart_count() const override { return inner_->chart_count(); }
   ChartDomain chart_domain(int chart) const override { return inner_->chart_domain(chart); }
+  std::vector<int> charts_at(const SurfaceCoords& coords) const override { return inner_->charts_at(coords); }
+  /// (z is kept as it is, so no scaling is involved.)
+  SurfaceCoords convert(const SurfaceCoords& coords, int to) const override { return inner_->convert(coords, to); }
   Projection project(const Vec3& p, ProjectionMode mode = ProjectionMode::closest) const override;
   Projection project_near(const Vec3& p, const Projection& previous,
                           ProjectionMode mode = ProjectionMode::closest) const override;

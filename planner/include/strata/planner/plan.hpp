@@ -37,6 +37,11 @@ struct Segment {
   int relocation = -1;        ///< relocation it belongs to, -1 for object flows
   // State at t0, so that any segment can be evaluated (and realised) on its own.
   Eigen::VectorXd x0;             ///< fictitious state at t0 (6 + 3N)
+  /// The chart of every finger's (u, v) throughout the segment (SurfaceCoords::chart; all 0 on
+  /// a one-chart object). Between two segments a finger's label changes only at the start of
+  /// its relocation, where its (u, v) are relabelled into another chart of the atlas: the same
+  /// surface point (docs/fictitious.md, "Charts in the state").
+  std::vector<int> charts;
   Mat3 R0 = Mat3::Identity();     ///< object orientation at t0
   std::vector<JointVec> q0;       ///< joint angles of every finger at t0 (IK branch in use)
 };
@@ -46,6 +51,7 @@ struct Relocation {
   int finger = 0;             ///< 0-based
   int before_step = 0;        ///< the local step it prepares
   Vec2 from = Vec2::Zero(), to = Vec2::Zero();  ///< contact (u, v) before and after
+  int from_chart = 0, to_chart = 0;             ///< the charts `from` and `to` refer to
   double epsilon = 0;         ///< Ferrari-Canny epsilon of the grasp holding while the finger is away
 };
 
@@ -73,7 +79,11 @@ struct Plan {
   double fit_scale = 1;
   Vec3 fit_center = Vec3::Zero();
   int fingers = 0;
+  /// Charts of the object (Object::chart_count): more than 1 for an atlas, whose plans label
+  /// every finger's (u, v) with its chart (Segment::charts).
+  int chart_count = 1;
   Eigen::VectorXd initial_state;            ///< x at t = 0 (6 + 3N)
+  std::vector<int> initial_charts;          ///< chart of each finger's initial (u, v)
   Mat3 initial_rotation = Mat3::Identity(); ///< R_o at t = 0
   std::vector<JointVec> initial_joints;     ///< joint angles at t = 0
   Vec3 goal_position = Vec3::Zero();
@@ -93,6 +103,7 @@ struct PlanState {
   Eigen::VectorXd x;          ///< 6 + 3N
   Eigen::VectorXd xdot;       ///< time derivative (one non-zero entry at most)
   Mat3 R = Mat3::Identity();  ///< object orientation
+  std::vector<int> charts;    ///< chart of each finger's (u, v)
   int segment = -1;           ///< index of the segment holding t, -1 for an empty plan
 };
 

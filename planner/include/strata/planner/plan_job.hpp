@@ -31,7 +31,9 @@ struct PlanJob {
   double max_samples = 2e6;
   std::string timing = "quintic";      ///< quintic | cubic
   std::string fit = "auto";            ///< auto (meshes only) | on | off
-  std::string chart = "auto";          ///< where a mesh's (u, v) come from (make_object's chart argument)
+  /// Where a mesh's (u, v) come from (make_object's chart argument); "auto" plans on "auto-atlas":
+  /// a texture or radial chart, else the atlas (never a disk parameterisation unless asked for).
+  std::string chart = "auto";
   std::string chart_cache;             ///< make_object's chart cache folder ("" : none)
 };
 

@@ -18,7 +18,11 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
 /// Step 1 on its own: the initial contacts (u, v) per finger chosen from the geometry (or the
 /// request's explicit ones, checked): reachable with the joint margin, every grasp without one
 /// finger force-closure. Throws strata::Error if no such grasp is found.
+/// On an atlas, (u, v) of each contact's own chart: choose_initial_grasp_coords says which.
 std::vector<Vec2> choose_initial_grasp(const Object& object, const Hand& hand, const PlanRequest& request);
+/// The same contacts with their charts (z = 0).
+std::vector<SurfaceCoords> choose_initial_grasp_coords(const Object& object, const Hand& hand,
+                                                       const PlanRequest& request);
 
 /// The default lift height h of relocating fingertips on `object`: the paper's 0.2, or 2 % of
 /// the object's bounding-box diagonal when that is more (so a fingertip always visibly leaves
@@ -28,5 +32,7 @@ double default_lift_height(const Object& object);
 /// Ferrari-Canny epsilon of contacts (u, v) on the object (object frame; pose-independent),
 /// with the request's friction and cone; torques scaled by the object's bounding radius.
 double grasp_epsilon(const Object& object, const std::vector<Vec2>& contacts, const PlanRequest& request);
+/// The same for contacts with charts (SurfaceCoords::chart; z ignored), as on an atlas.
+double grasp_epsilon(const Object& object, const std::vector<SurfaceCoords>& contacts, const PlanRequest& request);
 
 }  // namespace strata

@@ -14,6 +14,7 @@ namespace strata {
 
 struct FingerSample {
   double u = 0, v = 0, z = 0;
+  int chart = 0;                 ///< the chart (u, v) refer to (Segment::charts)
   bool contact = true;
   Vec3 tip = Vec3::Zero();       ///< fingertip target (palm frame) the IK solved for
   JointVec q = JointVec::Zero(); ///< joint angles
@@ -34,6 +35,8 @@ struct TrajectorySample {
 /// be 43 k allocations, and their first-touch page faults dominate a fresh process.
 struct Trajectory {
   int fingers = 0;
+  /// The object's charts (Plan::chart_count): with more than one, trajectory.csv has chart columns.
+  int chart_count = 1;
   double dt = 0;
   std::vector<TrajectorySample> samples;  ///< t = 0, dt, 2 dt, ..., and the end time last
   std::vector<FingerSample> finger_samples;  ///< samples.size() x fingers; samples[k].fingers views row k
