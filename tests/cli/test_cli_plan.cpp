@@ -3,6 +3,8 @@
 
 #include <nlohmann/json.hpp>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "cli_support.hpp"
 
@@ -68,6 +70,39 @@ TEST(CliPlan, RealMeshThroughItsSmoothChart) {
   EXPECT_LT(summary["final_position_error"].get<double>(), 1e-9);
   for (const auto& s : plan["segments"]) EXPECT_GE(s["contacts"].size(), 3u);
   EXPECT_NE(r.out.find("ellipsoid.off"), std::string::npos) << r.out;
+}
+
+TEST(CliPlan, GenusThreeMeshPlansOnItsAtlasWithChartColumns) {
+  // elephant.off (genus 3) has no single chart: the plan labels every finger's (u, v) with its
+  // atlas chart, in plan.json and at the end of each trajectory.csv row (the other columns keep
+  // their places).
+  ScratchDir dir;
+  const RunResult r =
+      run_strata("plan --object '" STRATA_MESH_DIR "/elephant.off' --angle 90 --dt 0.01 --no-pictures --out run", dir.path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("atlas of"), std::string::npos) << r.out;
+  const nlohmann::json plan = nlohmann::json::parse(slurp(dir.path / "run" / "plan.json"));
+  ASSERT_EQ(plan["inputs"]["initial_charts"].size(), 4u);
+  for (const auto& s : plan["segments"]) ASSERT_EQ(s["charts"].size(), 4u);
+  for (const auto& rel : plan["relocations"]) {
+    EXPECT_TRUE(rel.contains("from_chart"));
+    EXPECT_TRUE(rel.contains("to_chart"));
+  }
+  const std::string csv = slurp(dir.path / "run" / "trajectory.csv");
+  std::string header = expected_header(4);
+  for (int i = 1; i <= 4; ++i) header += ",chart_" + std::to_string(i);
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), header);
+  // The first row's labels are the initial charts.
+  const std::string row = csv.substr(csv.find('\n') + 1, csv.find('\n', csv.find('\n') + 1) - csv.find('\n') - 1);
+  std::vector<std::string> cells;
+  for (std::size_t a = 0, b; a <= row.size(); a = b + 1) {
+    b = row.find(',', a);
+    if (b == std::string::npos) b = row.size();
+    cells.push_back(row.substr(a, b - a));
+  }
+  ASSERT_EQ(cells.size(), 16u + 4 * 10 + 4);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_EQ(std::stoi(cells[16 + 40 + static_cast<std::size_t>(i)]), plan["inputs"]["initial_charts"][i].get<int>());
 }
 
 TEST(CliPlan, MissingGnuplotIsAClearErrorAndNoRunDirectory) {
