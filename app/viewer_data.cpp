@@ -38,9 +38,14 @@ struct Csv {
   std::vector<std::string> names;
   std::vector<std::vector<double>> rows;
   int col(const std::string& name, const fs::path& p) const {
+    const int c = find(name);
+    if (c < 0) throw Error(p.string() + ": no column " + name);
+    return c;
+  }
+  /// The column's index, -1 if there is none (optional columns).
+  int find(const std::string& name) const {
     const auto it = std::find(names.begin(), names.end(), name);
-    if (it == names.end()) throw Error(p.string() + ": no column " + name);
-    return static_cast<int>(it - names.begin());
+    return it == names.end() ? -1 : static_cast<int>(it - names.begin());
   }
 };
 
@@ -138,12 +143,13 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
   for (int k = 0; k < 3; ++k) cp[k] = csv.col(std::string("p_") + axis[k], csv_path);
   const char* rotation[9] = {"r11", "r12", "r13", "r21", "r22", "r23", "r31", "r32", "r33"};
   for (int k = 0; k < 9; ++k) cr[k] = csv.col(rotation[k], csv_path);
-  struct FingerCols { int u, v, z, contact, tip[3], q[3]; };
+  struct FingerCols { int u, v, z, contact, tip[3], q[3], chart; };  // chart: -1 on one-chart objects
   std::vector<FingerCols> fc(F);
   for (int i = 0; i < F; ++i) {
     const std::string s = std::to_string(i + 1);
     fc[i].u = csv.col("u_" + s, csv_path), fc[i].v = csv.col("v_" + s, csv_path), fc[i].z = csv.col("z_" + s, csv_path);
     fc[i].contact = csv.col("contact_" + s, csv_path);
+    fc[i].chart = csv.find("chart_" + s);
     for (int k = 0; k < 3; ++k) {
       fc[i].tip[k] = csv.col("tip_" + s + "_" + axis[k], csv_path);
       fc[i].q[k] = csv.col("q_" + s + "_" + std::to_string(k + 1), csv_path);
@@ -246,7 +252,8 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
     try {
       for (std::size_t j = i0; j <= i1; ++j) {
         const std::vector<double>& row = csv.rows[kept[j]];
-        const Vec3 foot = object->lift({row[fc[i].u], row[fc[i].v], 0}, ProjectionMode::smooth).surface_point;
+        const int chart = fc[i].chart < 0 ? 0 : static_cast<int>(row[fc[i].chart]);
+        const Vec3 foot = object->lift({row[fc[i].u], row[fc[i].v], 0, chart}, ProjectionMode::smooth).surface_point;
         Eigen::Matrix3d R;
         for (int c = 0; c < 9; ++c) R(c / 3, c % 3) = row[cr[c]];
         const Vec3 palm = R * foot + Vec3(row[cp[0]], row[cp[1]], row[cp[2]]);
