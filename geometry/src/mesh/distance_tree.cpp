@@ -88,15 +88,19 @@ void flatten(const BuildNode* b, int index, BinaryTree& tree) {
   tree.nodes[index].end = static_cast<int>(tree.order.size());
 }
 
+// The smallest and largest coordinates of points (in double), and the padded half extents.
+struct Extent {
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  void add(const Vec3& y) { lo = lo.cwiseMin(y), hi = hi.cwiseMax(y); }
+  Vec3 half(double pad) const { return 0.5 * (hi - lo) + Vec3::Constant(pad); }
+};
+
 // Padded half extents (in double) of the points' box along the rows of `axes`; the returned
 // product of the extents ranks candidate frames.
 double fit(std::span<const Vec3> pts, const Eigen::Matrix3d& axes, double pad, Vec3& half) {
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-  for (const auto& v : pts) {
-    const Vec3 l = axes * v;
-    lo = lo.cwiseMin(l), hi = hi.cwiseMax(l);
-  }
-  half = 0.5 * (hi - lo) + Vec3::Constant(pad);
+  Extent e;
+  for (const auto& v : pts) e.add(axes * v);
+  half = e.half(pad);
   return half.prod();
 }
 
@@ -125,15 +129,18 @@ struct TreeVertices {
 // The node's frame: its principal axes or the world's, whichever gives the smaller box. It is a
 // candidate for the shared frame of a wide node (fit_wide_node fits the stored boxes).
 NodeFrame fit_node(std::span<const Vec3> pts, double pad) {
+  // The world-axes box comes with the mean, in the same pass: the identity frame maps every point
+  // to itself exactly, so this is the box fit(pts, identity) finds, without another pass.
   Vec3 mean = Vec3::Zero();
-  for (const auto& v : pts) mean += v;
+  Extent world;
+  for (const auto& v : pts) mean += v, world.add(v);
   mean /= static_cast<double>(pts.size());
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (const auto& v : pts) cov += (v - mean) * (v - mean).transpose();
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
-  Vec3 half;
-  double volume = fit(pts, axes, pad, half);
+  Vec3 half = world.half(pad);
+  double volume = half.prod();
   if (eig.info() == Eigen::Success) {
     Eigen::Matrix3d principal = eig.eigenvectors().transpose();
     principal.row(2) = principal.row(0).cross(principal.row(1));
@@ -164,18 +171,14 @@ double fill_lanes(WideNode& node, const float axes[9], const std::vector<std::sp
     for (int c = 0; c < 3; ++c) a(r, c) = axes[3 * r + c];
   double volume = 0;
   for (std::size_t k = 0; k < lanes.size(); ++k) {
-    Vec3 lo = Vec3::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
-    for (const auto& v : lanes[k]) {
-      const Vec3 y = a * v;
-      lo = lo.cwiseMin(y), hi = hi.cwiseMax(y);
-    }
-    const Vec3 mid = 0.5 * (lo + hi);
+    Extent e;
+    for (const auto& v : lanes[k]) e.add(a * v);
+    const Vec3 mid = 0.5 * (e.lo + e.hi);
     const float c[3] = {static_cast<float>(mid.x()), static_cast<float>(mid.y()), static_cast<float>(mid.z())};
-    double reach[3] = {0, 0, 0};
-    for (const auto& v : lanes[k]) {
-      const Vec3 y = a * v;
-      for (int r = 0; r < 3; ++r) reach[r] = std::max(reach[r], std::abs(y[r] - c[r]));
-    }
+    // The largest |y - c| over the points is at lo or hi (y -> y - c rounded is monotone), so this
+    // equals, bit for bit, a second pass over the points measuring it against c.
+    double reach[3];
+    for (int r = 0; r < 3; ++r) reach[r] = std::max(std::abs(e.lo[r] - c[r]), std::abs(e.hi[r] - c[r]));
     float h[3];
     for (int r = 0; r < 3; ++r) h[r] = round_up(reach[r] * (1 + 1e-12) + pad);
     node.cx[k] = c[0], node.cy[k] = c[1], node.cz[k] = c[2];
