@@ -135,8 +135,17 @@ NodeFrame fit_node(std::span<const Vec3> pts, double pad) {
   Extent world;
   for (const auto& v : pts) mean += v, world.add(v);
   mean /= static_cast<double>(pts.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (const auto& v : pts) cov += (v - mean) * (v - mean).transpose();
+  // The covariance's six distinct sums in scalars, each the same products added in the same order
+  // as Eigen's cov += d d^T, which went through a temporary matrix on the stack (store-forwarding
+  // stalls: half of fit_node's time on armadillo). The solver reads only the lower triangle.
+  double xx = 0, yx = 0, zx = 0, yy = 0, zy = 0, zz = 0;
+  for (const auto& v : pts) {
+    const Vec3 d = v - mean;
+    xx += d.x() * d.x(), yx += d.y() * d.x(), zx += d.z() * d.x();
+    yy += d.y() * d.y(), zy += d.z() * d.y(), zz += d.z() * d.z();
+  }
+  Eigen::Matrix3d cov;
+  cov << xx, yx, zx, yx, yy, zy, zx, zy, zz;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
   Vec3 half = world.half(pad);
