@@ -1,11 +1,8 @@
 # geometry: analytic surfaces, triangle meshes, (u, v, z) projection and lift, charts.
 # CGAL and Embree stay private: public headers depend on Eigen only.
-# CGAL::TBB_support defines CGAL_LINKED_WITH_TBB: without it the Parallel_if_available_tag of
-# validate_mesh's self-intersection test (most of validation, #15) falls back to Sequential_tag.
-include(CGAL_TBB_support)
 strata_add_module(geometry
   PUBLIC_DEPS Eigen3::Eigen
-  PRIVATE_DEPS CGAL::CGAL CGAL::TBB_support embree TBB::tbb)
+  PRIVATE_DEPS CGAL::CGAL embree TBB::tbb)
 
 # The caches of built projectors and of disk parameterisations (src/mesh/projector_cache.cpp,
 # src/charts/chart_cache.cpp) read back only what this very code would compute: their files carry
