@@ -213,14 +213,14 @@ void fit_wide_node(WideNode& node, const std::vector<int>& kids, int parent, con
   std::vector<const float*> frames{node_frames[parent].axes};
   for (int kid : kids) frames.push_back(node_frames[kid].axes);
   frames.push_back(kWorld);
-  WideNode best = node;
+  // fill_lanes rewrites every box and the frame, so one trial node serves all frames and is copied
+  // only when it wins (copying ~320 bytes per frame was a few per cent of the build).
+  WideNode trial = node;
   double best_volume = std::numeric_limits<double>::infinity();
   for (const float* f : frames) {
-    WideNode trial = node;
     const double v = fill_lanes(trial, f, lanes, fitting.pad);
-    if (v < best_volume) best_volume = v, best = trial;
+    if (v < best_volume) best_volume = v, node = trial;
   }
-  node = best;
 }
 
 // What a wide node is made of: the binary node it collapses and the binary nodes of its lanes.
@@ -375,6 +375,9 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
     });
   }
   // Leaf lanes carry first face << 3 | count until here; they now point at their LeafBlock.
+  // Every binary leaf becomes one block, and a binary tree of n nodes has (n + 1) / 2 leaves:
+  // growing the vector instead moved every block again (~10 % of MeshProjector's build).
+  tree.leaves.reserve((bin.nodes.size() + 1) / 2);
   for (auto& n : tree.nodes)
     for (int k = 0; k < n.count; ++k)
       if (n.child[k] < 0) {
