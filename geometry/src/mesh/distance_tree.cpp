@@ -376,7 +376,7 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
   }
   // Leaf lanes carry first face << 3 | count until here; they now point at their LeafBlock.
   // Every binary leaf becomes one block, and a binary tree of n nodes has (n + 1) / 2 leaves:
-  // growing the vector instead moved every block again (~10 % of MeshProjector's build).
+  // growing the vector instead moved every block again (~8 % of MeshProjector's build).
   tree.leaves.reserve((bin.nodes.size() + 1) / 2);
   for (auto& n : tree.nodes)
     for (int k = 0; k < n.count; ++k)
