@@ -1,6 +1,9 @@
 // `strata plan --object M --angle 90` on CGAL's data set: a plan whose recorded summary meets
 // the invariants (goal reached, grasps held, joints inside their margins), or one line and
-// exit 2; never a crash. Each run has a time limit (STRATA_SWEEP_PLAN_TIMEOUT, default 180 s).
+// exit 2; never a crash. Each run has a time limit (STRATA_SWEEP_PLAN_TIMEOUT, default 180 s), and
+// its search one of STRATA_SWEEP_PLAN_SEARCH s (default 30; `strata plan --time-limit`): since the
+// planner plans on atlases, most of the data set's meshes are searched, not refused up front, and
+// at the CLI's 120 s the sweep would outlast CI. A search that runs out says so in one line.
 // The sweep takes every mesh; STRATA_SWEEP_PLAN_EVERY=k keeps every k-th file (by name) for a
 // shorter run (the others are skipped). Labelled sweep_plan (tests/CMakeLists.txt).
 #include <gtest/gtest.h>
@@ -31,7 +34,10 @@ TEST_P(SweepPlan, PlansOrRefusesInOneLine) {
   const int limit = env_int("STRATA_SWEEP_PLAN_TIMEOUT", 180);
   ScratchDir dir;
   const auto t0 = std::chrono::steady_clock::now();
-  const RunResult r = run_strata_within(limit, "plan --object '" + path + "' --angle 90 --dt 0.01 --no-pictures --out run", dir.path);
+  const std::string search = std::to_string(env_int("STRATA_SWEEP_PLAN_SEARCH", 30));
+  const RunResult r = run_strata_within(
+      limit, "plan --object '" + path + "' --angle 90 --dt 0.01 --no-pictures --time-limit " + search + " --out run",
+      dir.path);
   const double seconds = seconds_since(t0);
   ASSERT_NE(r.status, 124) << file << ": took more than " << limit << " s";
   if (r.status != 0) {
