@@ -29,7 +29,9 @@ constexpr int kMaxTipSplits = 12;
 constexpr double kChordStep = 2 * kLengthResolution;
 // Heights a relocation path is tried at, in units of the requested lift height. The highest
 // clears the distal links over edges and ridges (fandisk on its atlas: 35.8 % -> 75.8 % of a
-// full turn); tried only where the lower ones fail, so plans that were found stay the same.
+// full turn). It is tried only where the lower ones fail, but a candidate that passes there may
+// now be chosen, so plans can change (the paper's egg's did not: none of its candidates fails
+// at both lower heights; its trajectory.csv is byte for byte the same).
 constexpr double kLiftHeightFactors[] = {1.0, 1.6, 2.5};
 // The stretch of a leg (duration floor) is measured on chords at most this long (halving at most
 // kMaxStretchSplits times): high above a mesh the lifted surface bends at every edge, and longer
@@ -378,11 +380,12 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
       best.legs = std::move(legs);
     }
   };
-  // A leg that leaves its chart's image (PlannerContext::lift throws) makes the path infeasible.
+  // A leg that leaves its chart's image (PlannerContext::lift throws) makes the path infeasible;
+  // every other error (the time limit among them) goes on up.
   auto try_path = [&](std::vector<ChartLeg> legs) {
     try {
       follow_path(std::move(legs));
-    } catch (const Error&) {
+    } catch (const OutsideChartImage&) {
     }
   };
   // In each chart holding both contacts (on an atlas, relabelled into it): u then v, or v then u.
@@ -403,7 +406,7 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
   // two contacts (one every kChordStep in space), each step u then v; small in (u, v), so it
   // stays near the surface between them. On an atlas each step runs in a chart holding both its
   // ends (the current one if it can), relabelled while lifted.
-  const Vec3 p0 = from_sample.point, p1 = to_sample.point;
+  const Vec3 p0 = ctx.surface(from_sample.uv, from_sample.chart).point, p1 = ctx.surface(to_sample.uv, to_sample.chart).point;
   const int steps = std::max(2, static_cast<int>(std::ceil((p1 - p0).norm() / kChordStep)));
   std::vector<ChartLeg> legs;
   SurfaceSample at = from_sample, target = to_sample;
@@ -457,6 +460,13 @@ GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& po
     require(static_cast<int>(req.initial_contacts.size()) == n,
             "initial contacts: got " + std::to_string(req.initial_contacts.size()) + " (u, v) pairs for a hand of " +
                 std::to_string(n) + " fingers");
+    // PlanRequest::initial_contacts are (u, v) of chart 0: on an atlas they would name points of
+    // one chart only, which is not what a caller holding contacts of several charts means.
+    if (ctx.object.chart_count() > 1)
+      throw Error("initial contacts: object '" + ctx.object.name() + "' has an atlas of " +
+                  std::to_string(ctx.object.chart_count()) +
+                  " charts, and explicit initial contacts are (u, v) of one chart; leave them out (the planner "
+                  "chooses the grasp) or give a one-chart object");
     for (int i = 0; i < n; ++i) {
       const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(i)];
       const Vec2 uv = req.initial_contacts[static_cast<std::size_t>(i)];

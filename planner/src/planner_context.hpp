@@ -69,6 +69,12 @@ struct CandidateFailure : Error {
   using Error::Error;
 };
 
+/// Thrown by PlannerContext::lift for (u, v) outside the part of a mesh chart's domain that the
+/// chart covers: a relocation path through such (u, v) is infeasible (and nothing else is).
+struct OutsideChartImage : Error {
+  using Error::Error;
+};
+
 /// Thrown when PlanRequest::time_limit runs out (plan_manipulation adds how far the search got).
 struct TimeLimitReached : Error {
   using Error::Error;
@@ -114,7 +120,7 @@ class PlannerContext {
   /// Domain of chart `chart` of the object (kept: the planner asks for it at every lift).
   const ChartDomain& chart_domain(int chart) const;
   /// Smooth-mode lift of (u, v, z) of chart `chart` (v wrapped into the domain). Throws
-  /// strata::Error where a mesh chart would clamp (u, v) (outside its image, Lifted::uv_distance).
+  /// OutsideChartImage where a mesh chart would clamp (u, v) (outside its image, Lifted::uv_distance).
   Lifted lift(const Vec2& uv, double z, int chart) const;
   /// Surface point and normal at (u, v) of chart `chart` (lift at z = 0).
   SurfaceSample surface(const Vec2& uv, int chart) const;

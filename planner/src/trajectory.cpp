@@ -54,6 +54,7 @@ void Trajectory::allocate(std::size_t count, int n) {
 
 Trajectory::Trajectory(const Trajectory& o)
     : fingers(o.fingers),
+      chart_count(o.chart_count),
       dt(o.dt),
       samples(o.samples),
       finger_samples(o.finger_samples),
@@ -192,7 +193,8 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
         if (!is_moving && !first_sample) {
           x_obj = material[fi];
         } else {
-          const SurfaceCoords c = normalize_coords(domains.at(static_cast<std::size_t>(fs.chart)),
+          if (fs.chart < 0 || fs.chart >= static_cast<int>(domains.size())) check_chart_id(object, fs.chart);
+          const SurfaceCoords c = normalize_coords(domains[static_cast<std::size_t>(fs.chart)],
                                                    {fs.u, fs.v, fs.z + f.tip_radius, fs.chart});
           x_obj = object.lift(c, ProjectionMode::smooth).point;
           if (!is_moving) material[fi] = x_obj;

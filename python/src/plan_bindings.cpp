@@ -150,7 +150,7 @@ dt          sampling period of the trajectory (s)
 time_limit  seconds the planner may search before it gives up
 timing      "quintic" or "cubic" time scaling of every flow
 fit         "auto" (meshes only), "on" or "off": scale the object to the hand
-chart       where a mesh's (u, v) come from: "auto", "texture", "radial", "spherical", "parameterization"
+chart       where a mesh's (u, v) come from: "auto" (texture, radial, else the atlas), "texture", "radial", "spherical", "parameterization", "atlas"
 max_samples most samples the trajectory may hold; a longer plan is refused with the dt that fits
 
 The GIL is released while planning. Returns a strata.Plan. Raises strata.Error with the

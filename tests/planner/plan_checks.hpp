@@ -76,6 +76,7 @@ inline InvariantMeasures check_plan_invariants(const Plan& p, const Trajectory& 
         EXPECT_EQ(std::find(next.contacts.begin(), next.contacts.end(), i), next.contacts.end())
             << "finger " << i + 1 << " relabelled in contact after segment " << k;
         const int u = finger_coordinate(i, 0), v = u + 1, z = u + 2;
+        EXPECT_GT(x[z], 0) << "finger " << i + 1 << " relabelled on the surface after segment " << k;
         const Vec3 a = object.lift({x[u], x[v], x[z], s.charts[fi]}, ProjectionMode::smooth).point;
         const Vec3 b = object.lift({next.x0[u], next.x0[v], next.x0[z], next.charts[fi]}, ProjectionMode::smooth).point;
         EXPECT_LT((a - b).norm(), 1e-9 * object.bounds().diagonal()) << "relabelling moves finger " << i + 1;

@@ -203,9 +203,17 @@ TEST(PlanAtlas, GenusThreeElephantQuarterTurn) {
   expect_planned("elephant.off", 90, "auto", "atlas of");
   const MeshTask& t = mesh_task("elephant.off", 90);
   EXPECT_GT(t.plan.chart_count, 1);
-  // The realised samples carry the segment's labels.
-  for (const TrajectorySample& s : t.trajectory.samples)
-    for (const FingerSample& f : s.fingers) ASSERT_TRUE(f.chart >= 0 && f.chart < t.plan.chart_count);
+  // The realised samples carry the plan's labels: the initial charts first, the last segment's last.
+  const auto charts_of = [](const TrajectorySample& s) {
+    std::vector<int> c;
+    for (const FingerSample& f : s.fingers) c.push_back(f.chart);
+    return c;
+  };
+  EXPECT_EQ(charts_of(t.trajectory.samples.front()), t.plan.initial_charts);
+  EXPECT_EQ(charts_of(t.trajectory.samples.back()), t.plan.segments.back().charts);
+  // A copy keeps the chart count (trajectory.csv's chart columns depend on it).
+  const Trajectory copy = t.trajectory;
+  EXPECT_EQ(copy.chart_count, t.plan.chart_count);
 }
 
 // fandisk.off on its atlas turns fully round (on its disk parameterisation the search stops at
@@ -247,4 +255,21 @@ TEST(PlanAtlas, PlantedRelabellingThatMovesTheFingerFails) {
   for (int k = 0; k < failures.size(); ++k)
     found |= std::string(failures.GetTestPartResult(k).message()).find("relabelling moves finger") != std::string::npos;
   EXPECT_TRUE(found) << "the planted relabelling was not reported";
+}
+
+// Explicit initial contacts are (u, v) of one chart: on an atlas they are refused in one line
+// rather than read as points of chart 0.
+TEST(PlanAtlas, ExplicitInitialContactsOnAnAtlasAreRefused) {
+  const auto elephant = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/elephant.off"));
+  PlanRequest r;
+  r.angle = std::numbers::pi / 2;
+  r.lift_height = default_lift_height(*elephant);
+  r.initial_contacts = {Vec2(0.5, 0.5), Vec2(0.5, 0.5), Vec2(0.5, 0.5), Vec2(0.5, 0.5)};
+  try {
+    plan_manipulation(*elephant, strata::test::test_hand(), r);
+    FAIL() << "expected strata::Error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("explicit initial contacts are (u, v) of one chart"), std::string::npos)
+        << e.what();
+  }
 }

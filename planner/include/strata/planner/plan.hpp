@@ -38,9 +38,9 @@ struct Segment {
   // State at t0, so that any segment can be evaluated (and realised) on its own.
   Eigen::VectorXd x0;             ///< fictitious state at t0 (6 + 3N)
   /// The chart of every finger's (u, v) throughout the segment (SurfaceCoords::chart; all 0 on
-  /// a one-chart object). Between two segments a finger's label changes only at the start of
-  /// its relocation, where its (u, v) are relabelled into another chart of the atlas: the same
-  /// surface point (docs/fictitious.md, "Charts in the state").
+  /// a one-chart object). Between two segments a finger's label changes only while it is lifted
+  /// (after its lift, between the legs of its relocation), where its (u, v) are relabelled into
+  /// another chart of the atlas: the same point (docs/fictitious.md, "Charts in the state").
   std::vector<int> charts;
   Mat3 R0 = Mat3::Identity();     ///< object orientation at t0
   std::vector<JointVec> q0;       ///< joint angles of every finger at t0 (IK branch in use)
