@@ -43,10 +43,17 @@ constexpr int kWideRounds = 8;
 // On an atlas: the charts holding both contacts that a relocation path is tried in, at most.
 constexpr std::size_t kMaxPathCharts = 3;
 
+// `to` moved by whole periods of a v-periodic chart to its copy nearest `from`: the shortest way round.
+Vec2 nearest_copy(const PlannerContext& ctx, int chart, const Vec2& from, Vec2 to) {
+  if (const ChartDomain& d = ctx.chart_domain(chart); d.v_periodic)
+    to.y() = from.y() + std::remainder(to.y() - from.y(), d.v_max - d.v_min);
+  return to;
+}
+
 // The sample with its (u, v) in chart `chart` (the same surface point, Object::convert).
 SurfaceSample relabelled(const PlannerContext& ctx, const SurfaceSample& s, int chart) {
   if (s.chart == chart) return s;
-  const SurfaceCoords c = ctx.object.convert({s.uv.x(), s.uv.y(), 0, s.chart}, chart);
+  const SurfaceCoords c = ctx.object.convert(s.coords(), chart);
   SurfaceSample out = s;
   out.uv = Vec2(c.u, c.v);
   out.chart = chart;
@@ -271,8 +278,8 @@ namespace {
 // are in it already (every one-chart object).
 std::vector<int> shared_charts(const PlannerContext& ctx, const SurfaceSample& from, const SurfaceSample& to) {
   if (from.chart == to.chart) return {from.chart};
-  const std::vector<int> a = ctx.object.charts_at({from.uv.x(), from.uv.y(), 0, from.chart});
-  const std::vector<int> b = ctx.object.charts_at({to.uv.x(), to.uv.y(), 0, to.chart});
+  const std::vector<int> a = ctx.object.charts_at(from.coords());
+  const std::vector<int> b = ctx.object.charts_at(to.coords());
   std::vector<int> both;
   std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(both));
   std::stable_partition(both.begin(), both.end(), [&](int c) { return c == to.chart; });
@@ -391,11 +398,7 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
   // In each chart holding both contacts (on an atlas, relabelled into it): u then v, or v then u.
   for (const int chart : shared_charts(ctx, from_sample, to_sample)) {
     const Vec2 from = relabelled(ctx, from_sample, chart).uv;
-    Vec2 to = relabelled(ctx, to_sample, chart).uv;
-    if (const ChartDomain& domain = ctx.chart_domain(chart); domain.v_periodic) {  // the shortest way round in v
-      const double period = domain.v_max - domain.v_min;
-      to.y() = from.y() + std::remainder(to.y() - from.y(), period);
-    }
+    const Vec2 to = nearest_copy(ctx, chart, from, relabelled(ctx, to_sample, chart).uv);
     for (bool u_first : {true, false}) try_path(l_shape(chart, from, to, u_first));
     if (best.ok) return best;
   }
@@ -409,11 +412,9 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
   const Vec3 p0 = ctx.surface(from_sample.uv, from_sample.chart).point, p1 = ctx.surface(to_sample.uv, to_sample.chart).point;
   const int steps = std::max(2, static_cast<int>(std::ceil((p1 - p0).norm() / kChordStep)));
   std::vector<ChartLeg> legs;
-  SurfaceSample at = from_sample, target = to_sample;
-  if (const ChartDomain& domain = ctx.chart_domain(from_sample.chart); domain.v_periodic && target.chart == at.chart)
-    target.uv.y() = at.uv.y() + std::remainder(target.uv.y() - at.uv.y(), domain.v_max - domain.v_min);
+  SurfaceSample at = from_sample;
   for (int k = 1; k <= steps; ++k) {
-    SurfaceSample w = target;
+    SurfaceSample w = to_sample;
     if (k < steps) {
       const Projection pr = ctx.object.project(p0 + (p1 - p0) * (double(k) / steps), ProjectionMode::closest);
       if (!pr.has_uv) return best;
@@ -424,6 +425,7 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
     if (charts.empty()) return best;
     at = relabelled(ctx, at, charts.front());
     w = relabelled(ctx, w, charts.front());
+    w.uv = nearest_copy(ctx, w.chart, at.uv, w.uv);  // each step the short way round
     for (const ChartLeg& g : l_shape(w.chart, at.uv, w.uv, true))
       if (g.end != g.start) legs.push_back(g);
     at = w;

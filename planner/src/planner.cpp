@@ -52,7 +52,7 @@ double grasp_epsilon(const Object& object, const std::vector<SurfaceCoords>& con
   const Box3 b = object.bounds();
   std::vector<GraspContact> g;
   for (const SurfaceCoords& c : contacts) {
-    const Lifted l = object.lift(normalize_coords(object.chart_domain(c.chart), {c.u, c.v, 0, c.chart}), ProjectionMode::smooth);
+    const Lifted l = object.lift({c.u, c.v, 0, c.chart}, ProjectionMode::smooth);
     g.push_back({l.point, l.normal});
   }
   GraspQualityOptions opt;
@@ -109,7 +109,7 @@ std::vector<SurfaceCoords> choose_initial_grasp_coords(const Object& object, con
     }
   }
   std::vector<SurfaceCoords> out;
-  for (const auto& s : g.contacts) out.push_back({s.uv.x(), s.uv.y(), 0, s.chart});
+  for (const auto& s : g.contacts) out.push_back(s.coords());
   return out;
 }
 

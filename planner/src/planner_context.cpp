@@ -14,11 +14,6 @@
 namespace strata::detail {
 namespace {
 
-// A mesh chart clamps (u, v) outside its image to the nearest point of its border
-// (Lifted::uv_distance): a lift that stands still and then jumps, not a path on the surface.
-// Beyond rounding, the planner treats such (u, v) as outside the chart.
-constexpr double kMaxUvClamp = 1e-12;
-
 std::string time_limit_message(double seconds) {
   std::ostringstream m;
   m << "planning stopped: the time limit of " << seconds
@@ -82,7 +77,7 @@ std::vector<SurfaceSample> surface_spread_samples(const Object& object, int coun
       const SurfaceCoords c =
           normalize_coords(object.chart_domain(p.coords.chart), {p.coords.u, p.coords.v, 0.0, p.coords.chart});
       const Lifted l = object.lift(c, ProjectionMode::smooth);
-      if (!l.point.allFinite() || !l.normal.allFinite() || l.uv_distance > kMaxUvClamp) return;
+      if (!l.point.allFinite() || !l.normal.allFinite() || l.uv_distance > kChartImageTolerance) return;
       out[k] = {Vec2(c.u, c.v), c.chart, l.point, l.normal, contact_ball(object, l.point)};
       ok[k] = 1;
     } catch (const Error&) {
@@ -136,7 +131,10 @@ const ChartDomain& PlannerContext::chart_domain(int chart) const {
 Lifted PlannerContext::lift(const Vec2& uv, double z, int chart) const {
   const SurfaceCoords c = normalize_coords(chart_domain(chart), {uv.x(), uv.y(), z, chart});
   Lifted l = object.lift(c, ProjectionMode::smooth);
-  if (l.uv_distance > kMaxUvClamp)
+  // A mesh chart clamps (u, v) outside its image to the nearest point of its border
+  // (Lifted::uv_distance): a lift that stands still and then jumps, not a path on the surface.
+  // Beyond rounding, the planner treats such (u, v) as outside the chart.
+  if (l.uv_distance > kChartImageTolerance)
     throw OutsideChartImage("(u, v) = (" + std::to_string(uv.x()) + ", " + std::to_string(uv.y()) + ") is outside the part of chart " +
                 std::to_string(chart) + "'s domain that the chart covers");
   return l;

@@ -33,6 +33,8 @@ struct SurfaceSample {
   Vec3 point = Vec3::Zero();
   Vec3 normal = Vec3::Zero();
   FreeBall ball;  ///< a free ball tangent at the point (contact_ball): certifies the links near a fingertip there
+
+  SurfaceCoords coords() const { return {uv.x(), uv.y(), 0, chart}; }  ///< (u, v, 0) of chart `chart`
 };
 
 /// The free ball tangent at a contact point (tangent_ball with a0 = half the object's diagonal).

@@ -10,6 +10,7 @@
 
 #include "strata/geometry/error.hpp"
 #include "strata/geometry/mesh_atlas.hpp"
+#include "strata/geometry/mesh_object.hpp"
 #include "test_mesh_chart_support.hpp"
 
 namespace strata {
@@ -158,6 +159,22 @@ TEST(MeshAtlas, RefusesBadIdsAndPointsOutsideTheTargetChart) {
   const int from = atlas.home_chart(outside);
   const Vec2 uv = atlas.uv(from, outside, Vec3(1, 1, 1) / 3);
   EXPECT_THROW(atlas.convert({uv.x(), uv.y(), 0, from}, 0), Error);
+}
+
+TEST(MeshAtlas, ConvertRefusesPointsOutsideTheSourceChartsImage) {
+  // A chart's domain is [0, 1]^2 but its triangles cover only part of it; locate clamps the rest
+  // to the border (uv_distance > 0), which is no surface point to relabel.
+  const MeshObject object(mesh_path("knot1.off"), MeshObjectOptions{ChartSource::atlas});
+  const MeshAtlas& atlas = *object.atlas();
+  Vec2 gap(-1, -1);
+  for (int i = 0; i <= 50 && gap.x() < 0; ++i)
+    for (int j = 0; j <= 50 && gap.x() < 0; ++j)
+      if (atlas.locate(0, i / 50.0, j / 50.0).uv_distance > 1e-3) gap = Vec2(i / 50.0, j / 50.0);
+  ASSERT_GE(gap.x(), 0) << "chart 0 covers its whole domain";
+  const int other = atlas.charts_of(atlas.locate(0, gap.x(), gap.y()).face).back();
+  EXPECT_THROW(atlas.convert({gap.x(), gap.y(), 0, 0}, other), Error);
+  EXPECT_THROW(object.convert({gap.x(), gap.y(), 0, 0}, other), Error);
+  EXPECT_THROW(object.charts_at({gap.x(), gap.y(), 0, 0}), Error);
 }
 
 }  // namespace

@@ -203,6 +203,9 @@ AtlasLocation MeshAtlas::locate(int id, double u, double v) const {
 SurfaceCoords MeshAtlas::convert(const SurfaceCoords& coords, int to) const {
   chart(to);  // a bad id is refused before any work
   const AtlasLocation l = locate(coords.chart, coords.u, coords.v);
+  if (l.uv_distance > kChartImageTolerance)  // locate clamped it: no surface point to convert
+    throw Error("the point (" + std::to_string(coords.u) + ", " + std::to_string(coords.v) + ") is outside the part of chart " +
+                std::to_string(coords.chart) + "'s domain that the chart covers");
   const int local = impl_->local_face(to, l.face);
   if (local < 0)
     throw Error("the point (" + std::to_string(coords.u) + ", " + std::to_string(coords.v) + ") of chart " +

@@ -142,11 +142,27 @@ struct MeshObject::Impl {
     return choice.chart ? *choice.chart : choice.atlas->chart(id);
   }
 
-  // Face and barycentric coordinates of (u, v) in chart coords.chart (already checked and normalised).
+  // coords checked (the mesh has a chart, the id exists, (u, v) lies in its domain) and normalised.
+  SurfaceCoords normalized(const Object& self, const SurfaceCoords& coords) const {
+    require_chart();
+    check_chart_id(self, coords.chart);
+    return normalize_coords(chart_of(coords.chart).domain(), coords);
+  }
+
+  // Face and barycentric coordinates of (u, v) in chart c.chart (c from normalized()).
   ChartLocation locate(const SurfaceCoords& c) const {
     if (choice.chart) return choice.chart->locate(c.u, c.v);
     const AtlasLocation l = choice.atlas->locate(c.chart, c.u, c.v);
     return ChartLocation{l.face, l.barycentric, l.uv_distance};
+  }
+
+  // locate(), refusing (u, v) that the chart's triangles do not cover (which locate clamps).
+  ChartLocation locate_in_image(const SurfaceCoords& c) const {
+    const ChartLocation l = locate(c);
+    if (l.uv_distance > kChartImageTolerance)
+      throw Error(label + ": (u, v) = (" + std::to_string(c.u) + ", " + std::to_string(c.v) + ") of chart " +
+                  std::to_string(c.chart) + " is outside the part of its domain that the chart covers");
+    return l;
   }
 
   Projection from_closest(const MeshPoint& m) const {
@@ -205,19 +221,19 @@ ChartDomain MeshObject::chart_domain(int chart) const {
 }
 
 std::vector<int> MeshObject::charts_at(const SurfaceCoords& coords) const {
-  impl_->require_chart();
-  check_chart_id(*this, coords.chart);
-  if (!impl_->choice.atlas) return Object::charts_at(coords);
-  const SurfaceCoords c = normalize_coords(impl_->chart_of(coords.chart).domain(), coords);
-  return impl_->choice.atlas->charts_of(impl_->locate(c).face);
+  const SurfaceCoords c = impl_->normalized(*this, coords);
+  const int face = impl_->locate_in_image(c).face;
+  return impl_->choice.atlas ? impl_->choice.atlas->charts_of(face) : std::vector<int>{c.chart};
 }
 
 SurfaceCoords MeshObject::convert(const SurfaceCoords& coords, int to) const {
-  impl_->require_chart();
-  check_chart_id(*this, coords.chart);
+  const SurfaceCoords c = impl_->normalized(*this, coords);
   check_chart_id(*this, to);
-  if (!impl_->choice.atlas) return Object::convert(coords, to);
-  return impl_->choice.atlas->convert(normalize_coords(impl_->chart_of(coords.chart).domain(), coords), to);
+  if (!impl_->choice.atlas) {  // one chart: both ids are 0, the identity
+    impl_->locate_in_image(c);
+    return c;
+  }
+  return impl_->choice.atlas->convert(c, to);
 }
 
 const SmoothShell& MeshObject::smooth_shell() const {
@@ -269,9 +285,7 @@ std::vector<Projection> MeshObject::project_all(const std::vector<Vec3>& points,
 }
 
 Lifted MeshObject::lift(const SurfaceCoords& coords, ProjectionMode mode) const {
-  impl_->require_chart();
-  check_chart_id(*this, coords.chart);
-  const SurfaceCoords c = normalize_coords(impl_->chart_of(coords.chart).domain(), coords);
+  const SurfaceCoords c = impl_->normalized(*this, coords);
   const ChartLocation loc = impl_->locate(c);
   if (mode == ProjectionMode::smooth) {
     Lifted out = smooth_shell().lift_far(loc.face, loc.barycentric, c.z);

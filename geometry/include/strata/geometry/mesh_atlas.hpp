@@ -62,8 +62,9 @@ class MeshAtlas {
   /// Face and barycentric coordinates of (u, v) in chart `id` (MeshChart::locate, then the global face).
   AtlasLocation locate(int id, double u, double v) const;
   /// The same surface point in chart `to`: locate in coords.chart, then uv in `to` (z unchanged).
-  /// Exact up to rounding (both charts are linear on each face). Throws strata::Error if the
-  /// point is not in chart `to`.
+  /// Exact up to rounding (both charts are linear on each face). Throws strata::Error if (u, v)
+  /// is outside chart coords.chart's image (uv_distance > kChartImageTolerance) or the point is
+  /// not in chart `to`.
   SurfaceCoords convert(const SurfaceCoords& coords, int to) const;
 
   const AtlasStats& stats() const;

@@ -62,7 +62,8 @@ class Object {
   virtual std::vector<Projection> project_all(const std::vector<Vec3>& points,
                                               ProjectionMode mode = ProjectionMode::closest) const;
 
-  /// Lift (u, v, z) to space. Throws strata::Error without a chart or outside the domain.
+  /// Lift (u, v, z) of chart coords.chart to space (v wrapped into a periodic domain, as
+  /// normalize_coords). Throws strata::Error without a chart or outside the domain.
   virtual Lifted lift(const SurfaceCoords& coords, ProjectionMode mode = ProjectionMode::closest) const = 0;
 
   /// Where lift and project are inverse to each other (see Reach).

@@ -52,6 +52,10 @@ struct Lifted {
   double uv_distance = 0;
 };
 
+/// Lifted::uv_distance (ChartLocation::uv_distance) above which (u, v) counts as outside the
+/// chart's image; a point inside, located again after rounding, is ~1e-16 away.
+inline constexpr double kChartImageTolerance = 1e-12;
+
 /// Domain of a (u, v) chart. u in [u_min, u_max], v in [v_min, v_max).
 /// With v_periodic, v is taken modulo (v_max - v_min) into (v_min, v_max].
 /// With u_poles, the chart is singular at u = u_min and u = u_max (v undefined there).
