@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <cstdint>
 #include <set>
 #include <string>
 #include <vector>
@@ -57,6 +58,25 @@ TEST(CliPlan, DefaultTaskWritesPlanTrajectoryAndFigure) {
   EXPECT_EQ(png.substr(1, 3), "PNG");
   for (const auto& entry : std::filesystem::directory_iterator(dir.path))
     EXPECT_EQ(entry.path().filename().string().find(".tmp-"), std::string::npos) << entry.path();
+}
+
+// FNV-1a, 64 bits: a digest with no dependency, enough to notice any changed byte.
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const unsigned char c : bytes) h = (h ^ c) * 0x100000001b3ull;
+  return h;
+}
+
+// The paper's task is the reference every change is held to (issue #12: "the paper's egg, its
+// plans and their output are unchanged"): its trajectory.csv, byte for byte. A change that
+// alters the egg's plan on purpose updates this digest and says why in its commit message.
+TEST(CliPlan, DefaultTaskTrajectoryIsByteForByteUnchanged) {
+  ScratchDir dir;
+  const RunResult r = run_strata("plan --out run --no-pictures", dir.path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string csv = slurp(dir.path / "run" / "trajectory.csv");
+  EXPECT_EQ(csv.size(), 63160808u);
+  EXPECT_EQ(fnv1a(csv), 0x0a48827ac6aef270ull);  // md5 ba3449771664d435ed4a74fb4142aafb
 }
 
 TEST(CliPlan, RealMeshThroughItsSmoothChart) {
