@@ -50,6 +50,7 @@ inline InvariantMeasures check_plan_invariants(const Plan& p, const Trajectory& 
   // One input per segment, continuous state, >= 3 contacts, the object moves only with every
   // finger on it, a free finger's coordinates move only while it is free.
   m.min_hold_epsilon = std::numeric_limits<double>::infinity();
+  const double diag = object.bounds().diagonal();
   for (std::size_t k = 0; k < p.segments.size(); ++k) {
     const Segment& s = p.segments[k];
     EXPECT_GE(s.contacts.size(), 3u);
@@ -79,7 +80,7 @@ inline InvariantMeasures check_plan_invariants(const Plan& p, const Trajectory& 
         EXPECT_GT(x[z], 0) << "finger " << i + 1 << " relabelled on the surface after segment " << k;
         const Vec3 a = object.lift({x[u], x[v], x[z], s.charts[fi]}, ProjectionMode::smooth).point;
         const Vec3 b = object.lift({next.x0[u], next.x0[v], next.x0[z], next.charts[fi]}, ProjectionMode::smooth).point;
-        EXPECT_LT((a - b).norm(), 1e-9 * object.bounds().diagonal()) << "relabelling moves finger " << i + 1;
+        EXPECT_LT((a - b).norm(), 1e-9 * diag) << "relabelling moves finger " << i + 1;
         x[u] = next.x0[u], x[v] = next.x0[v];
       }
       EXPECT_LT((x - next.x0).lpNorm<Eigen::Infinity>(), 1e-12) << "state jumps after segment " << k;
@@ -93,6 +94,27 @@ inline InvariantMeasures check_plan_invariants(const Plan& p, const Trajectory& 
     const double e = grasp_epsilon(object, uv, request);
     m.min_hold_epsilon = std::min(m.min_hold_epsilon, e);
     EXPECT_GE(e, request.min_epsilon * (1 - 1e-9)) << "segment " << k;
+  }
+  // Each relocation's record names its finger's contact before and after, in the charts the
+  // segments use: its first segment starts there, its last ends at the new contact.
+  for (std::size_t r = 0; r < p.relocations.size(); ++r) {
+    const Relocation& rel = p.relocations[r];
+    std::vector<std::size_t> own;
+    for (std::size_t k = 0; k < p.segments.size(); ++k)
+      if (p.segments[k].relocation == static_cast<int>(r)) own.push_back(k);
+    EXPECT_FALSE(own.empty()) << "relocation " << r << " has no segments";
+    if (own.empty()) continue;
+    const Segment &first = p.segments[own.front()], &last = p.segments[own.back()];
+    const int f = rel.finger, u = finger_coordinate(f, 0), v = u + 1;
+    const std::size_t fi = static_cast<std::size_t>(f);
+    Eigen::VectorXd end = last.x0;
+    end[last.coordinate] += last.delta;
+    const Vec3 from = object.lift({rel.from.x(), rel.from.y(), 0, rel.from_chart}, ProjectionMode::smooth).point;
+    const Vec3 to = object.lift({rel.to.x(), rel.to.y(), 0, rel.to_chart}, ProjectionMode::smooth).point;
+    const Vec3 start = object.lift({first.x0[u], first.x0[v], 0, first.charts[fi]}, ProjectionMode::smooth).point;
+    const Vec3 stop = object.lift({end[u], end[v], 0, last.charts[fi]}, ProjectionMode::smooth).point;
+    EXPECT_LT((from - start).norm(), 1e-9 * diag) << "relocation " << r << " does not start at its 'from' contact";
+    EXPECT_LT((to - stop).norm(), 1e-9 * diag) << "relocation " << r << " does not end at its 'to' contact";
   }
   // Realisation: FK of the joints gives the tip back, joints inside the limits, contact tips on
   // the surface (closest-mode distance ~ 0) at a fixed (u, v), free tips at the state's height.
@@ -117,6 +139,7 @@ inline InvariantMeasures check_plan_invariants(const Plan& p, const Trajectory& 
         if (k + 1 < tr.samples.size() && tr.samples[k + 1].fingers[i].contact) {
           EXPECT_EQ(f.u, tr.samples[k + 1].fingers[i].u);
           EXPECT_EQ(f.v, tr.samples[k + 1].fingers[i].v);
+          EXPECT_EQ(f.chart, tr.samples[k + 1].fingers[i].chart);
         }
       } else if (f.z + hand.fingers[i].tip_radius <= object.reach(ProjectionMode::smooth).outside) {
         // Inside the smooth shell lift and project are inverse; above it the lift goes on along

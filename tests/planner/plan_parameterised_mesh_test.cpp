@@ -227,6 +227,19 @@ TEST(PlanAtlas, FandiskFullTurn) {
 
 // The relabelling check is not vacuous: a relabelled finger whose (u, v) in the new chart are
 // off by 1 % of the chart is reported as moved.
+// Whether the invariant check of `plan` (t's trajectory) reports a failure containing `message`.
+bool invariant_failure_contains(const Plan& plan, const MeshTask& t, const std::string& message) {
+  ::testing::TestPartResultArray failures;
+  {
+    ::testing::ScopedFakeTestPartResultReporter reporter(
+        ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
+    strata::test::check_plan_invariants(plan, t.trajectory, *t.object, strata::test::test_hand(), t.request, 1000);
+  }
+  for (int k = 0; k < failures.size(); ++k)
+    if (std::string(failures.GetTestPartResult(k).message()).find(message) != std::string::npos) return true;
+  return false;
+}
+
 TEST(PlanAtlas, PlantedRelabellingThatMovesTheFingerFails) {
   const MeshTask& t = mesh_task("fandisk.off", 360, "atlas");
   Plan bad = t.plan;
@@ -245,16 +258,17 @@ TEST(PlanAtlas, PlantedRelabellingThatMovesTheFingerFails) {
         planted = true;
       }
   ASSERT_TRUE(planted) << "the plan has no relabelling";
-  ::testing::TestPartResultArray failures;
-  {
-    ::testing::ScopedFakeTestPartResultReporter reporter(
-        ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
-    strata::test::check_plan_invariants(bad, t.trajectory, *t.object, strata::test::test_hand(), t.request, 1000);
-  }
-  bool found = false;
-  for (int k = 0; k < failures.size(); ++k)
-    found |= std::string(failures.GetTestPartResult(k).message()).find("relabelling moves finger") != std::string::npos;
-  EXPECT_TRUE(found) << "the planted relabelling was not reported";
+  EXPECT_TRUE(invariant_failure_contains(bad, t, "relabelling moves finger")) << "the planted relabelling was not reported";
+}
+
+TEST(PlanAtlas, PlantedWrongChartInARelocationRecordFails) {
+  const MeshTask& t = mesh_task("fandisk.off", 360, "atlas");
+  ASSERT_FALSE(t.plan.relocations.empty());
+  Plan bad = t.plan;
+  Relocation& r = bad.relocations.front();
+  r.to_chart = (r.to_chart + 1) % t.object->chart_count();  // the same (u, v), read in another chart
+  EXPECT_TRUE(invariant_failure_contains(bad, t, "does not end at its 'to' contact"))
+      << "the planted chart label was not reported";
 }
 
 // Explicit initial contacts are (u, v) of one chart: on an atlas they are refused in one line
