@@ -49,6 +49,15 @@ Projection ScaledObject::project_near(const Vec3& p, const Projection& previous,
   return scaled(inner_->project_near(center_ + p / scale_, prev, mode), scale_, center_);
 }
 
+std::vector<Projection> ScaledObject::project_all(const std::vector<Vec3>& points, ProjectionMode mode) const {
+  std::vector<Vec3> inner_points;
+  inner_points.reserve(points.size());
+  for (const Vec3& p : points) inner_points.push_back(center_ + p / scale_);
+  std::vector<Projection> out = inner_->project_all(inner_points, mode);
+  for (Projection& p : out) p = scaled(std::move(p), scale_, center_);
+  return out;
+}
+
 Lifted ScaledObject::lift(const SurfaceCoords& coords, ProjectionMode mode) const {
   SurfaceCoords c = coords;
   c.z /= scale_;

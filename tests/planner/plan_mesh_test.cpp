@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <random>
 
 #include "plan_checks.hpp"
 #include "planner_fixture.hpp"
@@ -83,4 +84,30 @@ TEST(PlanMesh, EllipsoidMeshFullTurn) {
   strata::test::check_physical(p, t.trajectory, *t.object, strata::test::test_hand(), 3);
   std::printf("ellipsoid.off 360 deg: %d relocations, %zu segments, eps_min %.4g, margin_min %.4g rad\n",
               p.summary.relocations, p.segments.size(), p.summary.min_epsilon, p.summary.min_joint_margin);
+}
+
+// A fitted mesh projects a batch through the mesh's own batch path: the same answers as one
+// point at a time, bit for bit (seeded points around it; for smooth mode, points inside the
+// shell: each closest point moved along its normal by up to half the shell's reach).
+TEST(ScaledObject, BatchProjectionEqualsOnePointAtATime) {
+  const auto object = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/fandisk.off", "atlas"));
+  std::mt19937 rng(20261220);
+  std::uniform_real_distribution<double> coord(-1.6, 1.6), unit(-1, 1);
+  std::vector<Vec3> far(500), near;
+  for (Vec3& p : far) p = Vec3(coord(rng), coord(rng), coord(rng));
+  const double reach = std::min(object->reach(ProjectionMode::smooth).outside, object->reach(ProjectionMode::smooth).inside);
+  for (const Projection& p : object->project_all(far)) near.push_back(p.point + 0.5 * reach * unit(rng) * p.normal);
+  for (const auto& [points, mode] : {std::pair{far, ProjectionMode::closest}, std::pair{near, ProjectionMode::smooth}}) {
+    const std::vector<Projection> batch = object->project_all(points, mode);
+    ASSERT_EQ(batch.size(), points.size());
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      const Projection one = object->project(points[k], mode);
+      EXPECT_EQ(batch[k].coords.z, one.coords.z) << k;
+      EXPECT_EQ(batch[k].coords.u, one.coords.u) << k;
+      EXPECT_EQ(batch[k].coords.v, one.coords.v) << k;
+      EXPECT_EQ(batch[k].coords.chart, one.coords.chart) << k;
+      EXPECT_EQ(batch[k].point, one.point) << k;
+      EXPECT_EQ(batch[k].face, one.face) << k;
+    }
+  }
 }

@@ -26,6 +26,9 @@ class ScaledObject : public Object {
   Projection project(const Vec3& p, ProjectionMode mode = ProjectionMode::closest) const override;
   Projection project_near(const Vec3& p, const Projection& previous,
                           ProjectionMode mode = ProjectionMode::closest) const override;
+  /// The inner object's batch path (e.g. MeshObject's tree batch), scaled.
+  std::vector<Projection> project_all(const std::vector<Vec3>& points,
+                                      ProjectionMode mode = ProjectionMode::closest) const override;
   Lifted lift(const SurfaceCoords& coords, ProjectionMode mode = ProjectionMode::closest) const override;
   Reach reach(ProjectionMode mode = ProjectionMode::closest) const override;
   /// A positive scaling and a translation keep a convex solid convex.
