@@ -34,6 +34,37 @@ double round_up(double x) {
   return std::ceil(x / unit) * unit;
 }
 
+// plan_manipulation on setup.object; where it finds no plan, on setup.fallback_object within the
+// time left (which then becomes setup.object). A failure reports the first object's reason.
+Plan plan_with_fallback(PlanSetup& setup) {
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    return plan_manipulation(*setup.object, setup.hand, setup.request);
+  } catch (const PlanNotFound& first) {
+    if (!setup.fallback_object) throw;
+    PlanRequest request = setup.request;
+    request.time_limit -= std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (!(request.time_limit > 0)) throw;
+    std::unique_ptr<Object> other;
+    try {
+      other = setup.fallback_object();
+    } catch (const Error&) {  // no disk parameterisation (it would say why): the first reason stands
+      throw first;
+    }
+    Plan plan;
+    try {
+      plan = plan_manipulation(*other, setup.hand, request);
+    } catch (const Error& e) {
+      const bool not_found = dynamic_cast<const PlanNotFound*>(&e) != nullptr;
+      throw PlanNotFound(std::string(first.what()) + "; on the mesh's disk parameterisation (--chart parameterization) " +
+                         (not_found ? "no plan was found either" : "the search stopped too: " + std::string(e.what())));
+    }
+    plan.summary.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    setup.object = std::move(other);
+    return plan;
+  }
+}
+
 }  // namespace
 
 bool is_analytic_spec(const std::string& spec) {
@@ -62,15 +93,22 @@ PlanSetup prepare_plan(const PlanJob& job) {
   setup.hand = job.hand.empty() ? default_hand() : load_hand(job.hand);
   // auto: a mesh's texture or radial chart, else its atlas, not a disk parameterisation (whose
   // squeezed legs leave most relocations infeasible: docs/planner.md, "Atlases").
+  if (job.fit != "auto" && job.fit != "on" && job.fit != "off") throw Error("--fit must be 'auto', 'on' or 'off'");
+  const bool fit = job.fit == "on" || (job.fit == "auto" && !is_analytic_spec(job.object));
   setup.object = make_object(job.object, job.chart == "auto" ? "auto-atlas" : job.chart, job.chart_cache);
   // The planner's own check sees the fitted wrapper only ("has no (u, v) chart"); the mesh knows
   // why it has none and what the user can supply instead.
-  if (const auto* mesh = dynamic_cast<const MeshObject*>(setup.object.get()); mesh && !mesh->has_chart())
+  const auto* mesh = dynamic_cast<const MeshObject*>(setup.object.get());
+  if (mesh && !mesh->has_chart())
     throw Error(mesh->no_chart_reason() + " (the planner moves fingers in chart coordinates)");
-  if (job.fit == "on" || (job.fit == "auto" && !is_analytic_spec(job.object)))
-    setup.object = fit_to_egg(std::move(setup.object));
-  else if (job.fit != "auto" && job.fit != "off")
-    throw Error("--fit must be 'auto', 'on' or 'off'");
+  // Some meshes plan on their disk parameterisation and not on their atlas (bear, bull, cactus
+  // at 90 deg: docs/planner.md, "Atlases"), so "auto" keeps it as a second try.
+  if (mesh && mesh->atlas() && job.chart == "auto")
+    setup.fallback_object = [job, fit] {
+      std::unique_ptr<Object> object = make_object(job.object, "parameterization", job.chart_cache);
+      return fit ? fit_to_egg(std::move(object)) : std::move(object);
+    };
+  if (fit) setup.object = fit_to_egg(std::move(setup.object));
 
   request.lift_height = job.height ? *job.height : default_lift_height(*setup.object);
   validate_request(request);
@@ -82,7 +120,7 @@ PlanRun run_plan(PlanSetup setup) {
   PlanRun run;
   run.setup = std::move(setup);
   const PlanSetup& s = run.setup;
-  run.plan = plan_manipulation(*s.object, s.hand, s.request);
+  run.plan = plan_with_fallback(run.setup);
   run.plan.object_spec = s.object_spec;
   // A long plan on a squeezed chart sampled at 1 ms used to fill gigabytes of memory and disk.
   const double duration = run.plan.duration();

@@ -368,7 +368,7 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
       try {
         plan = plan_from(detail::other_candidates(first));
       } catch (const detail::CandidateFailure&) {
-        throw Error(e.what());
+        throw PlanNotFound(e.what());
       }
     }
   } catch (const detail::TimeLimitReached& e) {

@@ -21,6 +21,8 @@
 #include "strata/geometry/mesh_object.hpp"
 #include "physical_checks.hpp"
 #include "strata/planner/object_scaling.hpp"
+#include "strata/planner/plan_job.hpp"
+#include "strata/planner/planner.hpp"
 
 using namespace strata;
 
@@ -286,4 +288,23 @@ TEST(PlanAtlas, ExplicitInitialContactsOnAnAtlasAreRefused) {
     EXPECT_NE(std::string(e.what()).find("explicit initial contacts are (u, v) of one chart"), std::string::npos)
         << e.what();
   }
+}
+
+// `strata plan --chart auto` on a mesh whose atlas finds no plan: cactus's atlas gets stuck at
+// 56 deg of a 90 deg turn (PlanNotFound); run_plan then plans on its disk parameterisation, and
+// that plan holds every invariant and physical rule on the object it names.
+TEST(PlanJob, AtlasThatFindsNoPlanFallsBackToTheDiskParameterisation) {
+  PlanJob job;
+  job.object = std::string(STRATA_MESH_DIR) + "/cactus.off";
+  job.angle_deg = 90;
+  job.dt = 0.002;
+  PlanJob atlas_only = job;
+  atlas_only.chart = "auto-atlas";  // the same object, no second try
+  EXPECT_THROW(run_plan(prepare_plan(atlas_only)), PlanNotFound);
+  const PlanRun run = run_plan(prepare_plan(job));
+  EXPECT_NE(run.plan.object_name.find("chart parameterization"), std::string::npos) << run.plan.object_name;
+  EXPECT_NE(run.setup.object->name().find("chart parameterization"), std::string::npos);
+  EXPECT_GE(run.plan.summary.relocations, 1);
+  strata::test::check_plan_invariants(run.plan, run.trajectory, *run.setup.object, run.setup.hand, run.setup.request, 3);
+  strata::test::check_physical(run.plan, run.trajectory, *run.setup.object, run.setup.hand, 3);
 }

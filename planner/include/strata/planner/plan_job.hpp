@@ -2,6 +2,7 @@
 // `strata plan` as one library call, shared by the command line and the Python package so that
 // both build the same request, the same (fitted) object and write the same files.
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -32,7 +33,8 @@ struct PlanJob {
   std::string timing = "quintic";      ///< quintic | cubic
   std::string fit = "auto";            ///< auto (meshes only) | on | off
   /// Where a mesh's (u, v) come from (make_object's chart argument); "auto" plans on "auto-atlas":
-  /// a texture or radial chart, else the atlas (never a disk parameterisation unless asked for).
+  /// a texture or radial chart, else the atlas; where the atlas finds no plan (PlanNotFound),
+  /// run_plan tries the mesh's disk parameterisation in the time left.
   std::string chart = "auto";
   std::string chart_cache;             ///< make_object's chart cache folder ("" : none)
 };
@@ -44,6 +46,9 @@ struct PlanSetup {
   std::unique_ptr<Object> object;  ///< fitted to the egg when the job asks for it
   std::string object_spec;         ///< the SPEC, a mesh file made absolute (plan.json's object_spec)
   double max_samples = PlanJob{}.max_samples;  ///< PlanJob::max_samples
+  /// The object on a second chart, for run_plan to try when `object` finds no plan (set for
+  /// chart "auto" on a mesh atlas: the disk parameterisation, fitted alike); empty: none.
+  std::function<std::unique_ptr<Object>()> fallback_object;
 };
 
 /// A planned and realised job.
@@ -60,8 +65,11 @@ bool is_analytic_spec(const std::string& spec);
 /// Checks the job, loads the hand and builds the object; throws strata::Error before any planning.
 PlanSetup prepare_plan(const PlanJob& job);
 
-/// Plans (plan_manipulation) and realises (realise) a prepared job. Throws strata::Error for a
-/// goal the hand cannot reach, and for a plan too long to sample at dt in max_samples.
+/// Plans (plan_manipulation) and realises (realise) a prepared job; if the object finds no plan
+/// and the setup has a fallback object, plans on that one within the time left (the run's
+/// setup.object is then the fallback, and summary.planning_time counts both attempts). Throws
+/// strata::Error for a goal the hand cannot reach (the first object's reason), and for a plan
+/// too long to sample at dt in max_samples.
 PlanRun run_plan(PlanSetup setup);
 
 /// Writes the run's plan.json, trajectory.csv, hand.json, and states.dat with states.gp (the gnuplot

@@ -3,6 +3,7 @@
 // realisation, is in trajectory.hpp). Algorithm, choices and tolerances: docs/planner.md.
 #include <vector>
 
+#include "strata/geometry/error.hpp"
 #include "strata/geometry/object.hpp"
 #include "strata/kinematics/hand.hpp"
 #include "strata/planner/plan.hpp"
@@ -10,9 +11,18 @@
 
 namespace strata {
 
+/// The strata::Error plan_manipulation throws when its search ends without a plan: no initial
+/// grasp, or the motion stuck (the message says where, which finger and which rule). Not for
+/// bad input, the time limit or the search budget (plain strata::Error). Catch it to try the
+/// task again on another chart of the object (run_plan does, on meshes: docs/planner.md).
+class PlanNotFound : public Error {
+ public:
+  using Error::Error;
+};
+
 /// Plans the reorientation (and translation) of `object` held by `hand`. Throws strata::Error
-/// for a bad request, an object without a chart, fingers that cannot touch the object,
-/// or a goal the hand cannot reach by relocating.
+/// for a bad request, an object without a chart, fingers that cannot touch the object, the time
+/// limit or the search budget, and PlanNotFound for a goal the hand cannot reach by relocating.
 Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest& request);
 
 /// Step 1 on its own: the initial contacts (u, v) per finger chosen from the geometry (or the
