@@ -41,6 +41,34 @@ install(FILES ${package_files} DESTINATION ${STRATA_PYTHON_INSTALL_DIR}/strata)
 # pytest, one CTest test per file (they run in parallel under ctest -j). They compare with the
 # command line, so they need it.
 if(STRATA_BUILD_TESTS AND TARGET strata)
+  # Built with AddressSanitizer (scripts/sanitize.sh), the extension module needs the sanitizer
+  # runtimes loaded before any other library of the process, and the unsanitized python3 does
+  # not load them: ASan stops at import ("ASan runtime does not come first in initial library
+  # list"). Such builds give the pytest tests LD_PRELOAD of the compiler's own libasan (and
+  # libubsan under -fsanitize=undefined), and PYTHONMALLOC=malloc so that ASan also sees the
+  # Python objects the bindings hand out. Every other build's test environment is unchanged.
+  set(python_test_env "PYTHONPATH=${STRATA_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;STRATA_EXE=$<TARGET_FILE:strata>;STRATA_MESH_DIR=${STRATA_MESH_DIR}")
+  set(sanitizer_preload)
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+    list(APPEND sanitizer_preload asan)
+  endif()
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*undefined")
+    list(APPEND sanitizer_preload ubsan)
+  endif()
+  if(sanitizer_preload)
+    set(preload_paths)
+    foreach(runtime ${sanitizer_preload})
+      execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=lib${runtime}.so
+        OUTPUT_VARIABLE runtime_path OUTPUT_STRIP_TRAILING_WHITESPACE)
+      if(NOT IS_ABSOLUTE "${runtime_path}" OR NOT EXISTS "${runtime_path}")
+        message(FATAL_ERROR "strata: sanitized build, but ${CMAKE_CXX_COMPILER} does not name lib${runtime}.so for the Python tests")
+      endif()
+      list(APPEND preload_paths ${runtime_path})
+    endforeach()
+    list(JOIN preload_paths ":" preload_paths)
+    string(APPEND python_test_env ";LD_PRELOAD=${preload_paths};PYTHONMALLOC=malloc")
+    message(STATUS "strata: the Python tests preload ${preload_paths} (sanitized build)")
+  endif()
   file(GLOB test_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(file ${test_files})
     get_filename_component(name ${file} NAME_WE)
@@ -48,6 +76,6 @@ if(STRATA_BUILD_TESTS AND TARGET strata)
       COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
       WORKING_DIRECTORY ${STRATA_PYTHON_DIR})
     set_tests_properties(python_${name} PROPERTIES LABELS python TIMEOUT 600
-      ENVIRONMENT "PYTHONPATH=${STRATA_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;STRATA_EXE=$<TARGET_FILE:strata>;STRATA_MESH_DIR=${STRATA_MESH_DIR}")
+      ENVIRONMENT "${python_test_env}")
   endforeach()
 endif()
