@@ -22,4 +22,7 @@ cd "$build"
 # detect_leaks=0: TBB's and Embree's thread-local caches live until exit and read as leaks.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=0:abort_on_error=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# The planner tests' long mesh plans get 10x the 120 s search limit (tests/planner/time_limit.hpp):
+# instrumented, on shared cores, cow.off 360 deg ran past the plain limit.
+export STRATA_TEST_TIME_SCALE=${STRATA_TEST_TIME_SCALE:-10}
 nice -n 10 ctest --output-on-failure -j "$jobs" --timeout 3000 "$@"

@@ -20,6 +20,7 @@
 #include "strata/geometry/mesh.hpp"
 #include "strata/geometry/mesh_object.hpp"
 #include "physical_checks.hpp"
+#include "time_limit.hpp"
 #include "strata/planner/object_scaling.hpp"
 
 using namespace strata;
@@ -45,6 +46,7 @@ const MeshTask& mesh_task(const std::string& file, double angle_deg, const std::
     t->object = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/" + file, chart));
     t->request.angle = angle_deg * std::numbers::pi / 180;
     t->request.lift_height = default_lift_height(*t->object);
+    t->request.time_limit = strata::test::test_time_limit();
     t->plan = plan_manipulation(*t->object, strata::test::test_hand(), t->request);
     t->trajectory = realise(t->plan, *t->object, strata::test::test_hand(), 0.002);
     slot = std::move(t);
