@@ -95,3 +95,24 @@ def test_project_accepts_non_contiguous_and_integer_arrays():
     ints = np.array([[0, 0, 5], [3, 0, 0]])
     assert_bits_equal(egg.project(ints)["z"], egg.project(ints.astype(np.float64))["z"], "int input")
     assert egg.project(np.zeros((0, 3)))["u"].shape == (0,)
+
+
+def test_project_and_lift_read_misaligned_arrays_as_aligned_ones():
+    # Float64 data starting at an odd byte, as np.frombuffer at an offset (or a dask chunk rebuilt
+    # on a worker) gives: the bindings copy it to an aligned array rather than read doubles at an
+    # odd address (undefined behaviour; scripts/sanitize.sh's UBSan reported it, this build would not).
+    egg = strata.Object("egg")
+    points = points_around(egg, 100, seed=6)
+    raw = bytearray(points.nbytes + 1)
+    odd = np.frombuffer(raw, dtype=np.float64, offset=1, count=points.size).reshape(points.shape)
+    odd[...] = points
+    assert not odd.flags.aligned
+    ours, expected = egg.project(odd), egg.project(points)
+    for name in expected:
+        assert_bits_equal(ours[name], expected[name], name)
+    coords = np.column_stack([expected["u"], expected["v"], expected["z"]])
+    raw = bytearray(coords.nbytes + 3)
+    odd = np.frombuffer(raw, dtype=np.float64, offset=3, count=coords.size).reshape(coords.shape)
+    odd[...] = coords
+    assert not odd.flags.aligned
+    assert_bits_equal(egg.lift(odd)["point"], egg.lift(coords)["point"], "lift point")
