@@ -58,6 +58,8 @@ void run_plan_command(PlanOptions o) {
   std::printf("strata plan: %s, %s, rotation %.6g deg about [%g %g %g], translation [%g %g %g]\n",
               plan.object_name.c_str(), plan.hand_name.c_str(), o.job.angle_deg, request.axis.x(), request.axis.y(),
               request.axis.z(), request.translation.x(), request.translation.y(), request.translation.z());
+  if (!run.first_try_failure.empty())
+    std::printf("  planned on the disk parameterisation: on the atlas, %s\n", run.first_try_failure.c_str());
   std::printf("  segments %zu, local steps %d, relocations %d, duration %.3f s\n", plan.segments.size(),
               s.local_steps, s.relocations, s.duration);
   std::printf("  final error: position %.3g, orientation %.3g rad\n", s.final_position_error,
@@ -88,7 +90,7 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("--timing", o->job.timing, "time scaling of every flow: quintic | cubic")->capture_default_str();
   cmd->add_option("--fit", o->job.fit, "scale the object to the hand: auto (meshes only) | on | off")->capture_default_str();
   cmd->add_option("--chart", o->job.chart,
-                  "where a mesh's (u, v) come from: auto (texture, radial, else an atlas) | texture | radial | spherical | "
+                  "where a mesh's (u, v) come from: auto (texture, radial, else an atlas, then the disk parameterization if the atlas finds no plan) | texture | radial | spherical | "
                   "parameterization | atlas")
       ->capture_default_str();
   cmd->add_option("--out", o->out, "output directory")->capture_default_str();

@@ -36,15 +36,25 @@ ChartDomain Object::chart_domain(int chart) const {
 
 std::vector<int> Object::charts_at(const SurfaceCoords& coords) const {
   check_chart_id(*this, coords.chart);
+  normalize_coords(chart_domain(coords.chart), coords);  // throws for (u, v) outside the domain
   return {coords.chart};
 }
 
 SurfaceCoords Object::convert(const SurfaceCoords& coords, int to) const {
   check_chart_id(*this, coords.chart);
   check_chart_id(*this, to);
-  if (to != coords.chart)
-    throw Error(name() + ": the point is in chart " + std::to_string(coords.chart) + ", not in chart " + std::to_string(to));
-  return coords;
+  const SurfaceCoords c = normalize_coords(chart_domain(coords.chart), coords);
+  if (to != c.chart)
+    throw Error(name() + ": the point is in chart " + std::to_string(c.chart) + ", not in chart " + std::to_string(to));
+  return c;
+}
+
+std::string outside_chart_image(const SurfaceCoords& c) {
+  std::ostringstream m;
+  m.precision(17);
+  m << "(u, v) = (" << c.u << ", " << c.v << ") is outside the part of chart " << c.chart
+    << "'s domain that the chart covers";
+  return m.str();
 }
 
 SurfaceCoords normalize_coords(const ChartDomain& d, SurfaceCoords c) {

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <fstream>
 #include <numbers>
 #include <sstream>
@@ -34,33 +35,43 @@ double round_up(double x) {
   return std::ceil(x / unit) * unit;
 }
 
-// plan_manipulation on setup.object; where it finds no plan, on setup.fallback_object within the
-// time left (which then becomes setup.object). A failure reports the first object's reason.
-Plan plan_with_fallback(PlanSetup& setup) {
+// plan_manipulation on setup.object; where it finds no plan, on setup.fallback_object within
+// what is left of the time limit once that object is built (it then becomes setup.object, and
+// `failure` gets the first reason). Failures report the first object's reason; a second try
+// that finds no plan is PlanNotFound, one stopped by the time limit or budget a plain Error.
+Plan plan_with_fallback(PlanSetup& setup, std::string& failure) {
   const auto start = std::chrono::steady_clock::now();
+  auto seconds_since_start = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   try {
     return plan_manipulation(*setup.object, setup.hand, setup.request);
   } catch (const PlanNotFound& first) {
     if (!setup.fallback_object) throw;
-    PlanRequest request = setup.request;
-    request.time_limit -= std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (!(request.time_limit > 0)) throw;
+    const std::exception_ptr first_ptr = std::current_exception();
+    setup.object.reset();  // not needed any more: free a large mesh before building the other
     std::unique_ptr<Object> other;
     try {
       other = setup.fallback_object();
-    } catch (const Error&) {  // no disk parameterisation (it would say why): the first reason stands
-      throw first;
+    } catch (const Error&) {  // no disk parameterisation (the mesh is not a disk after one cut)
+      std::rethrow_exception(first_ptr);
     }
+    PlanRequest request = setup.request;
+    request.time_limit -= seconds_since_start();
+    if (!(request.time_limit > 0)) std::rethrow_exception(first_ptr);
     Plan plan;
+    const std::string tried = std::string(first.what()) + "; on the mesh's disk parameterisation (--chart parameterization), ";
     try {
       plan = plan_manipulation(*other, setup.hand, request);
+    } catch (const PlanNotFound&) {
+      throw PlanNotFound(tried + "tried second, no plan was found either");
     } catch (const Error& e) {
-      const bool not_found = dynamic_cast<const PlanNotFound*>(&e) != nullptr;
-      throw PlanNotFound(std::string(first.what()) + "; on the mesh's disk parameterisation (--chart parameterization) " +
-                         (not_found ? "no plan was found either" : "the search stopped too: " + std::string(e.what())));
+      std::ostringstream m;
+      m.precision(3);
+      m << tried << "tried second in the " << request.time_limit << " s left of the time limit, the search stopped: " << e.what();
+      throw Error(m.str());
     }
-    plan.summary.planning_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    plan.summary.planning_time = seconds_since_start();  // both tries and the second object's build
     setup.object = std::move(other);
+    failure = first.what();
     return plan;
   }
 }
@@ -98,14 +109,13 @@ PlanSetup prepare_plan(const PlanJob& job) {
   setup.object = make_object(job.object, job.chart == "auto" ? "auto-atlas" : job.chart, job.chart_cache);
   // The planner's own check sees the fitted wrapper only ("has no (u, v) chart"); the mesh knows
   // why it has none and what the user can supply instead.
-  const auto* mesh = dynamic_cast<const MeshObject*>(setup.object.get());
-  if (mesh && !mesh->has_chart())
+  if (const auto* mesh = dynamic_cast<const MeshObject*>(setup.object.get()); mesh && !mesh->has_chart())
     throw Error(mesh->no_chart_reason() + " (the planner moves fingers in chart coordinates)");
   // Some meshes plan on their disk parameterisation and not on their atlas (bear, bull, cactus
   // at 90 deg: docs/planner.md, "Atlases"), so "auto" keeps it as a second try.
-  if (mesh && mesh->atlas() && job.chart == "auto")
-    setup.fallback_object = [job, fit] {
-      std::unique_ptr<Object> object = make_object(job.object, "parameterization", job.chart_cache);
+  if (const auto* mesh = dynamic_cast<const MeshObject*>(setup.object.get()); mesh && mesh->atlas() && job.chart == "auto")
+    setup.fallback_object = [path = std::filesystem::absolute(job.object).string(), cache = job.chart_cache, fit] {
+      std::unique_ptr<Object> object = make_object(path, "parameterization", cache);
       return fit ? fit_to_egg(std::move(object)) : std::move(object);
     };
   if (fit) setup.object = fit_to_egg(std::move(setup.object));
@@ -120,7 +130,7 @@ PlanRun run_plan(PlanSetup setup) {
   PlanRun run;
   run.setup = std::move(setup);
   const PlanSetup& s = run.setup;
-  run.plan = plan_with_fallback(run.setup);
+  run.plan = plan_with_fallback(run.setup, run.first_try_failure);
   run.plan.object_spec = s.object_spec;
   // A long plan on a squeezed chart sampled at 1 ms used to fill gigabytes of memory and disk.
   const double duration = run.plan.duration();
@@ -140,6 +150,8 @@ PlanRun run_plan(PlanSetup setup) {
       << whole(samples) << " samples (about " << (bytes >= 1e9 ? bytes * 1e-9 : bytes * 1e-6)
       << (bytes >= 1e9 ? " GB" : " MB") << "), more than --max-samples " << whole(s.max_samples)
       << "; pass --dt " << round_up(duration / (s.max_samples - 2)) << " or more, or a larger --max-samples";
+    if (!run.first_try_failure.empty())  // the user asked for neither this chart nor its long plan
+      throw Error("the atlas found no plan (" + run.first_try_failure + "), and the plan on the disk parameterisation is too long: " + m.str());
     throw Error(m.str());
   }
   const auto t0 = std::chrono::steady_clock::now();

@@ -105,7 +105,7 @@ std::vector<SurfaceCoords> choose_initial_grasp_coords(const Object& object, con
     try {
       g = detail::initial_grasp(PlannerContext(object, hand, request, detail::other_candidates(first)), detail::step_fraction(request));
     } catch (const detail::CandidateFailure&) {
-      throw Error(e.what());
+      throw PlanNotFound(e.what());
     }
   }
   std::vector<SurfaceCoords> out;

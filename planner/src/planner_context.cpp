@@ -135,8 +135,7 @@ Lifted PlannerContext::lift(const Vec2& uv, double z, int chart) const {
   // (Lifted::uv_distance): a lift that stands still and then jumps, not a path on the surface.
   // Beyond rounding, the planner treats such (u, v) as outside the chart.
   if (l.uv_distance > kChartImageTolerance)
-    throw OutsideChartImage("(u, v) = (" + std::to_string(uv.x()) + ", " + std::to_string(uv.y()) + ") is outside the part of chart " +
-                std::to_string(chart) + "'s domain that the chart covers");
+    throw OutsideChartImage(outside_chart_image({uv.x(), uv.y(), z, chart}));
   return l;
 }
 

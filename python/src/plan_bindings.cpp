@@ -109,6 +109,9 @@ trajectory   dict of NumPy arrays, trajectory.csv's columns (m samples, n finger
       .def_property_readonly("relocations", [](const PyPlan& p) { return py::object(p.document["relocations"]); })
       .def_property_readonly("summary", [](const PyPlan& p) { return py::object(p.document["summary"]); })
       .def_property_readonly("inputs", [](const PyPlan& p) { return py::object(p.document["inputs"]); })
+      .def_property_readonly("first_try_failure", [](const PyPlan& p) { return p.run.first_try_failure; },
+                             "Why the atlas found no plan when this plan is the disk parameterisation's "
+                             "(chart \"auto\" on a mesh); else \"\"")
       .def_property_readonly("trajectory", [](const PyPlan& p) { return p.trajectory; },
                              "trajectory.csv as NumPy arrays: t (m), p, phi (m, 3), R (m, 3, 3), u, v, z, contact "
                              "and chart (m, fingers; chart: the chart of (u, v), 0 on one-chart objects), tip, q "
@@ -150,7 +153,7 @@ dt          sampling period of the trajectory (s)
 time_limit  seconds the planner may search before it gives up
 timing      "quintic" or "cubic" time scaling of every flow
 fit         "auto" (meshes only), "on" or "off": scale the object to the hand
-chart       where a mesh's (u, v) come from: "auto" (texture, radial, else the atlas), "texture", "radial", "spherical", "parameterization", "atlas"
+chart       where a mesh's (u, v) come from: "auto" (texture, radial, else the atlas, then the disk parameterization if the atlas finds no plan), "texture", "radial", "spherical", "parameterization", "atlas"
 max_samples most samples the trajectory may hold; a longer plan is refused with the dt that fits
 
 The GIL is released while planning. Returns a strata.Plan. Raises strata.Error with the

@@ -8,9 +8,10 @@ finger-gaiting plans for a robot hand.
     plan = strata.plan(object="egg", angle_deg=30)   # strata.Plan: segments, summary, trajectory
     plan.save("run")                                 # plan.json, trajectory.csv, ... as `strata plan`
 
-Every bad input raises strata.Error (a ValueError) with the command line's message.
+Every bad input raises strata.Error (a ValueError) with the command line's message; a plan
+search that ends without a plan raises strata.PlanNotFound, a strata.Error.
 strata.dask runs the same work on a Dask cluster.
 """
-from ._core import Error, Object, Plan, plan
+from ._core import Error, Object, Plan, PlanNotFound, plan
 
-__all__ = ["Error", "Object", "Plan", "plan"]
+__all__ = ["Error", "Object", "Plan", "PlanNotFound", "plan"]

@@ -111,3 +111,14 @@ def test_bad_hand_file_has_cli_message(strata_exe, tmp_path):
 @pytest.mark.parametrize("axis", [(1, 1), "north", (np.nan, 0, 1)])
 def test_bad_axis_values(axis):
     assert message(lambda: strata.plan(axis=axis)).startswith("--axis expects X,Y,Z")
+
+
+def test_a_search_without_a_plan_is_plan_not_found(strata_exe, tmp_path):
+    # The paper's egg with almost no friction: no grasp with a finger away is force closure.
+    expected = cli_error(strata_exe, "plan", "--no-pictures", "--out", str(tmp_path / "run"), "--angle", "30",
+                         "--friction", "0.02", cwd=tmp_path)
+    with pytest.raises(strata.PlanNotFound) as info:
+        strata.plan(angle_deg=30, friction=0.02)
+    assert isinstance(info.value, strata.Error)
+    assert str(info.value) == expected
+    assert expected.startswith("no initial grasp")

@@ -68,15 +68,18 @@ std::uint64_t fnv1a(const std::string& bytes) {
 }
 
 // The paper's task is the reference every change is held to (issue #12: "the paper's egg, its
-// plans and their output are unchanged"): its trajectory.csv, byte for byte. A change that
-// alters the egg's plan on purpose updates this digest and says why in its commit message.
+// plans and their output are unchanged"): its trajectory.csv, byte for byte, at dt 0.01 (the
+// same plan as at the default 1 ms, a tenth of the file; at 1 ms its md5 is
+// ba3449771664d435ed4a74fb4142aafb). The digest is of this platform's build (x86-64, GCC 12,
+// Debian 12's glibc): another compiler or libm may round a last digit differently. A change
+// that alters the egg's plan on purpose updates the digest and says why in its commit message.
 TEST(CliPlan, DefaultTaskTrajectoryIsByteForByteUnchanged) {
   ScratchDir dir;
-  const RunResult r = run_strata("plan --out run --no-pictures", dir.path);
+  const RunResult r = run_strata("plan --dt 0.01 --out run --no-pictures", dir.path);
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string csv = slurp(dir.path / "run" / "trajectory.csv");
-  EXPECT_EQ(csv.size(), 63160808u);
-  EXPECT_EQ(fnv1a(csv), 0x0a48827ac6aef270ull);  // md5 ba3449771664d435ed4a74fb4142aafb
+  EXPECT_EQ(csv.size(), 6316036u);
+  EXPECT_EQ(fnv1a(csv), 0x750b568d979e7c69ull) << "md5 was 9a2312edf66e26478f3c6622d701f6f3";
 }
 
 TEST(CliPlan, RealMeshThroughItsSmoothChart) {

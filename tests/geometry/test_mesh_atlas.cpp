@@ -161,20 +161,55 @@ TEST(MeshAtlas, RefusesBadIdsAndPointsOutsideTheTargetChart) {
   EXPECT_THROW(atlas.convert({uv.x(), uv.y(), 0, from}, 0), Error);
 }
 
+// What a refusal said: the message of the strata::Error `call` throws ("" if none).
+template <class F>
+std::string refusal(F&& call) {
+  try {
+    call();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// A (u, v) of chart `chart` in the domain [0, 1]^2 that the chart's triangles do not cover.
+Vec2 gap_of(const MeshObject& object, int chart) {
+  for (int i = 0; i <= 50; ++i)
+    for (int j = 0; j <= 50; ++j)
+      if (object.lift({i / 50.0, j / 50.0, 0, chart}).uv_distance > 1e-3) return Vec2(i / 50.0, j / 50.0);
+  return Vec2(-1, -1);
+}
+
 TEST(MeshAtlas, ConvertRefusesPointsOutsideTheSourceChartsImage) {
   // A chart's domain is [0, 1]^2 but its triangles cover only part of it; locate clamps the rest
   // to the border (uv_distance > 0), which is no surface point to relabel.
   const MeshObject object(mesh_path("knot1.off"), MeshObjectOptions{ChartSource::atlas});
   const MeshAtlas& atlas = *object.atlas();
-  Vec2 gap(-1, -1);
-  for (int i = 0; i <= 50 && gap.x() < 0; ++i)
-    for (int j = 0; j <= 50 && gap.x() < 0; ++j)
-      if (atlas.locate(0, i / 50.0, j / 50.0).uv_distance > 1e-3) gap = Vec2(i / 50.0, j / 50.0);
+  const Vec2 gap = gap_of(object, 0);
   ASSERT_GE(gap.x(), 0) << "chart 0 covers its whole domain";
   const int other = atlas.charts_of(atlas.locate(0, gap.x(), gap.y()).face).back();
-  EXPECT_THROW(atlas.convert({gap.x(), gap.y(), 0, 0}, other), Error);
-  EXPECT_THROW(object.convert({gap.x(), gap.y(), 0, 0}, other), Error);
-  EXPECT_THROW(object.charts_at({gap.x(), gap.y(), 0, 0}), Error);
+  const std::string outside = "is outside the part of chart 0's domain that the chart covers";
+  EXPECT_NE(refusal([&] { atlas.convert({gap.x(), gap.y(), 0, 0}, other); }).find(outside), std::string::npos);
+  EXPECT_NE(refusal([&] { object.convert({gap.x(), gap.y(), 0, 0}, other); }).find(outside), std::string::npos);
+  EXPECT_NE(refusal([&] { object.charts_at({gap.x(), gap.y(), 0, 0}); }).find(outside), std::string::npos);
+}
+
+TEST(MeshAtlas, OneChartMeshRefusesPointsOutsideItsImageToo) {
+  // cow's disk parameterisation fills a disk of the unit square, not its corners.
+  const MeshObject object(mesh_path("cow.off"), MeshObjectOptions{ChartSource::parameterization});
+  ASSERT_EQ(object.chart_count(), 1);
+  const Vec2 gap = gap_of(object, 0);
+  ASSERT_GE(gap.x(), 0) << "the chart covers its whole domain";
+  const std::string outside = "is outside the part of chart 0's domain that the chart covers";
+  EXPECT_NE(refusal([&] { object.convert({gap.x(), gap.y(), 0, 0}, 0); }).find(outside), std::string::npos);
+  EXPECT_NE(refusal([&] { object.charts_at({gap.x(), gap.y(), 0, 0}); }).find(outside), std::string::npos);
+  // A point the chart covers converts to itself and lies in chart 0 only.
+  const Projection p = object.project(object.bounds().center() + Vec3(0, 0, object.bounds().diagonal()));
+  ASSERT_TRUE(p.has_uv);
+  const SurfaceCoords c = object.convert(p.coords, 0);
+  EXPECT_EQ(c.u, p.coords.u);
+  EXPECT_EQ(c.v, p.coords.v);
+  EXPECT_EQ(object.charts_at(p.coords), std::vector<int>{0});
 }
 
 }  // namespace

@@ -108,6 +108,43 @@ TEST(ScaledObject, BatchProjectionEqualsOnePointAtATime) {
       EXPECT_EQ(batch[k].coords.chart, one.coords.chart) << k;
       EXPECT_EQ(batch[k].point, one.point) << k;
       EXPECT_EQ(batch[k].face, one.face) << k;
+      EXPECT_EQ(batch[k].normal, one.normal) << k;
+      EXPECT_EQ(batch[k].has_uv, one.has_uv) << k;
     }
   }
+}
+
+// An object that counts its batch calls (and answers them as Object's default loop does).
+class CountingSphere : public Object {
+ public:
+  mutable int batches = 0;
+  std::string name() const override { return sphere_.name(); }
+  Box3 bounds() const override { return sphere_.bounds(); }
+  bool has_chart() const override { return true; }
+  ChartDomain domain() const override { return sphere_.domain(); }
+  Projection project(const Vec3& p, ProjectionMode mode) const override { return sphere_.project(p, mode); }
+  std::vector<Projection> project_all(const std::vector<Vec3>& points, ProjectionMode mode) const override {
+    ++batches;
+    return Object::project_all(points, mode);
+  }
+  Lifted lift(const SurfaceCoords& c, ProjectionMode mode) const override { return sphere_.lift(c, mode); }
+  Reach reach(ProjectionMode mode) const override { return sphere_.reach(mode); }
+
+ private:
+  Sphere sphere_{1.0};
+};
+
+// ScaledObject hands a batch to the inner object's own batch path, once, in the inner frame.
+TEST(ScaledObject, BatchGoesToTheInnerBatchPath) {
+  auto inner = std::make_unique<CountingSphere>();
+  const CountingSphere& counter = *inner;
+  const ScaledObject scaled(std::move(inner), 2.0, Vec3(0.5, 0, 0));
+  const std::vector<Projection> out = scaled.project_all({Vec3(3, 0, 0), Vec3(-2, 0, 0)});
+  EXPECT_EQ(counter.batches, 1);
+  ASSERT_EQ(out.size(), 2u);
+  // x' = 2 (x - c), c = (0.5, 0, 0): the unit sphere becomes one of radius 2 about (-1, 0, 0).
+  EXPECT_NEAR(out[0].coords.z, 2.0, 1e-15);
+  EXPECT_NEAR((out[0].point - Vec3(1, 0, 0)).norm(), 0, 1e-15);
+  EXPECT_NEAR(out[1].coords.z, -1.0, 1e-15);
+  EXPECT_NEAR((out[1].point - Vec3(-3, 0, 0)).norm(), 0, 1e-15);
 }

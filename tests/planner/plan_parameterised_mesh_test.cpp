@@ -91,6 +91,28 @@ void expect_planned(const std::string& file, double angle_deg, const std::string
               1e3 * p.summary.planning_time, chart_flows);
 }
 
+// Relabellings in a plan: a finger's chart changing between two segments.
+int relabellings(const Plan& p) {
+  int count = 0;
+  for (std::size_t k = 0; k + 1 < p.segments.size(); ++k)
+    for (std::size_t i = 0; i < p.segments[k].charts.size(); ++i)
+      count += p.segments[k].charts[i] != p.segments[k + 1].charts[i];
+  return count;
+}
+
+// Whether the invariant check of `plan` (t's trajectory) reports a failure containing `message`.
+bool invariant_failure_contains(const Plan& plan, const MeshTask& t, const std::string& message) {
+  ::testing::TestPartResultArray failures;
+  {
+    ::testing::ScopedFakeTestPartResultReporter reporter(
+        ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
+    strata::test::check_plan_invariants(plan, t.trajectory, *t.object, strata::test::test_hand(), t.request, 1000);
+  }
+  for (int k = 0; k < failures.size(); ++k)
+    if (std::string(failures.GetTestPartResult(k).message()).find(message) != std::string::npos) return true;
+  return false;
+}
+
 }  // namespace
 
 TEST(PlanParameterisedMesh, CowQuarterTurn) { expect_planned("cow.off", 90); }
@@ -194,14 +216,6 @@ TEST(PlanParameterisedMesh, SurfaceSpreadCandidatesCoverTheSurface) {
 // finger is relabelled into another chart of the atlas while lifted. check_plan_invariants checks
 // that a relabelling is only of a free finger and keeps its point (1e-9 of the diagonal), and
 // check_physical that the links stay out of the object.
-int relabellings(const Plan& p) {
-  int count = 0;
-  for (std::size_t k = 0; k + 1 < p.segments.size(); ++k)
-    for (std::size_t i = 0; i < p.segments[k].charts.size(); ++i)
-      count += p.segments[k].charts[i] != p.segments[k + 1].charts[i];
-  return count;
-}
-
 // elephant.off has genus 3: no single chart, an atlas of 82 (docs/mesh-charts.md).
 TEST(PlanAtlas, GenusThreeElephantQuarterTurn) {
   expect_planned("elephant.off", 90, "auto", "atlas of");
@@ -231,19 +245,6 @@ TEST(PlanAtlas, FandiskFullTurn) {
 
 // The relabelling check is not vacuous: a relabelled finger whose (u, v) in the new chart are
 // off by 1 % of the chart is reported as moved.
-// Whether the invariant check of `plan` (t's trajectory) reports a failure containing `message`.
-bool invariant_failure_contains(const Plan& plan, const MeshTask& t, const std::string& message) {
-  ::testing::TestPartResultArray failures;
-  {
-    ::testing::ScopedFakeTestPartResultReporter reporter(
-        ::testing::ScopedFakeTestPartResultReporter::INTERCEPT_ONLY_CURRENT_THREAD, &failures);
-    strata::test::check_plan_invariants(plan, t.trajectory, *t.object, strata::test::test_hand(), t.request, 1000);
-  }
-  for (int k = 0; k < failures.size(); ++k)
-    if (std::string(failures.GetTestPartResult(k).message()).find(message) != std::string::npos) return true;
-  return false;
-}
-
 TEST(PlanAtlas, PlantedRelabellingThatMovesTheFingerFails) {
   const MeshTask& t = mesh_task("fandisk.off", 360, "atlas");
   Plan bad = t.plan;
@@ -300,13 +301,42 @@ TEST(PlanJob, AtlasThatFindsNoPlanFallsBackToTheDiskParameterisation) {
   job.object = std::string(STRATA_MESH_DIR) + "/cactus.off";
   job.angle_deg = 90;
   job.dt = 0.002;
-  PlanJob atlas_only = job;
-  atlas_only.chart = "auto-atlas";  // the same object, no second try
-  EXPECT_THROW(run_plan(prepare_plan(atlas_only)), PlanNotFound);
   const PlanRun run = run_plan(prepare_plan(job));
+  EXPECT_EQ(run.first_try_failure.rfind("goal not reachable", 0), 0u) << run.first_try_failure;
   EXPECT_NE(run.plan.object_name.find("chart parameterization"), std::string::npos) << run.plan.object_name;
   EXPECT_NE(run.setup.object->name().find("chart parameterization"), std::string::npos);
   EXPECT_GE(run.plan.summary.relocations, 1);
   strata::test::check_plan_invariants(run.plan, run.trajectory, *run.setup.object, run.setup.hand, run.setup.request, 3);
   strata::test::check_physical(run.plan, run.trajectory, *run.setup.object, run.setup.hand, 3);
+}
+
+// A time limit is no reason for a second try: the search stops with a plain strata::Error.
+TEST(PlanJob, TimeLimitOnTheAtlasIsNotRetried) {
+  PlanJob job;
+  job.object = std::string(STRATA_MESH_DIR) + "/cactus.off";
+  job.angle_deg = 90;
+  job.time_limit = 0.05;
+  try {
+    run_plan(prepare_plan(job));
+    FAIL() << "expected strata::Error";
+  } catch (const PlanNotFound& e) {
+    FAIL() << "a time limit was reported as PlanNotFound: " << e.what();
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("planning stopped: the time limit of 0.05 s", 0), 0u) << e.what();
+  }
+}
+
+// A genus-1 mesh has no disk parameterisation: its atlas's reason is the error, unchanged.
+TEST(PlanJob, NoDiskParameterisationLeavesTheAtlasReason) {
+  PlanJob job;
+  job.object = std::string(STRATA_MESH_DIR) + "/knot1.off";
+  job.angle_deg = 90;
+  try {
+    run_plan(prepare_plan(job));
+    FAIL() << "expected PlanNotFound";
+  } catch (const PlanNotFound& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("no initial grasp found on object 'mesh knot1.off", 0), 0u) << m;
+    EXPECT_EQ(m.find("disk parameterisation"), std::string::npos) << m;
+  }
 }

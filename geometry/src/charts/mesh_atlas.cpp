@@ -1,6 +1,7 @@
 // MeshAtlas: grown charts (atlas_grow.cpp), each parameterised onto a disk, and the lookups
 // between global faces and chart-local ones.
 #include "strata/geometry/mesh_atlas.hpp"
+#include "strata/geometry/object.hpp"
 
 #include <tbb/parallel_for.h>
 
@@ -204,8 +205,7 @@ SurfaceCoords MeshAtlas::convert(const SurfaceCoords& coords, int to) const {
   chart(to);  // a bad id is refused before any work
   const AtlasLocation l = locate(coords.chart, coords.u, coords.v);
   if (l.uv_distance > kChartImageTolerance)  // locate clamped it: no surface point to convert
-    throw Error("the point (" + std::to_string(coords.u) + ", " + std::to_string(coords.v) + ") is outside the part of chart " +
-                std::to_string(coords.chart) + "'s domain that the chart covers");
+    throw Error(outside_chart_image(coords));
   const int local = impl_->local_face(to, l.face);
   if (local < 0)
     throw Error("the point (" + std::to_string(coords.u) + ", " + std::to_string(coords.v) + ") of chart " +

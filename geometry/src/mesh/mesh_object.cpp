@@ -160,8 +160,7 @@ struct MeshObject::Impl {
   ChartLocation locate_in_image(const SurfaceCoords& c) const {
     const ChartLocation l = locate(c);
     if (l.uv_distance > kChartImageTolerance)
-      throw Error(label + ": (u, v) = (" + std::to_string(c.u) + ", " + std::to_string(c.v) + ") of chart " +
-                  std::to_string(c.chart) + " is outside the part of its domain that the chart covers");
+      throw Error(label + ": " + outside_chart_image(c));
     return l;
   }
 

@@ -47,8 +47,10 @@ class MeshObject final : public Object {
   int chart_count() const override;
   ChartDomain chart_domain(int chart) const override;
   /// The atlas's charts holding the point's face (MeshAtlas::charts_of); {0} for one chart.
+  /// Throws strata::Error for (u, v) outside the chart's image (ChartLocation::uv_distance).
   std::vector<int> charts_at(const SurfaceCoords& coords) const override;
-  /// MeshAtlas::convert; the identity for chart 0 of a one-chart mesh.
+  /// MeshAtlas::convert; on a one-chart mesh the coordinates with v wrapped (normalize_coords).
+  /// Throws strata::Error for (u, v) outside the chart's image.
   SurfaceCoords convert(const SurfaceCoords& coords, int to) const override;
   /// closest: exact closest point, (u, v) from the chart (has_uv false without one).
   /// smooth: SmoothShell::project; needs a chart and p inside the shell, else strata::Error.

@@ -91,4 +91,9 @@ void check_chart_id(const Object& object, int chart);
 /// throws strata::Error naming the offending coordinate otherwise.
 SurfaceCoords normalize_coords(const ChartDomain& domain, SurfaceCoords coords);
 
+/// The message for (u, v) of chart coords.chart that lie in its domain but outside the part its
+/// triangles cover (uv_distance > kChartImageTolerance): what convert, charts_at and the
+/// planner's lift say.
+std::string outside_chart_image(const SurfaceCoords& coords);
+
 }  // namespace strata

@@ -57,6 +57,8 @@ struct PlanRun {
   Plan plan;
   Trajectory trajectory;
   double realise_time = 0;  ///< s, wall clock of realise()
+  /// Why the first object found no plan, when the plan is the fallback object's; else empty.
+  std::string first_try_failure;
 };
 
 /// True for the analytic SPECs (egg, peanut, sphere..., ellipsoid...), false for mesh paths.

@@ -11,23 +11,25 @@
 
 namespace strata {
 
-/// The strata::Error plan_manipulation throws when its search ends without a plan: no initial
-/// grasp, or the motion stuck (the message says where, which finger and which rule). Not for
-/// bad input, the time limit or the search budget (plain strata::Error). Catch it to try the
-/// task again on another chart of the object (run_plan does, on meshes: docs/planner.md).
+/// The strata::Error plan_manipulation (and choose_initial_grasp) throws when its search ends
+/// without a plan: no initial grasp, a finger that touches none of the candidate contacts, or
+/// the motion stuck (the message says where, which finger and which rule). Not for bad input,
+/// the time limit or the search budget (plain strata::Error). Catch it to try the task again on
+/// another chart of the object (run_plan does, on meshes: docs/planner.md, "Atlases").
 class PlanNotFound : public Error {
  public:
   using Error::Error;
 };
 
 /// Plans the reorientation (and translation) of `object` held by `hand`. Throws strata::Error
-/// for a bad request, an object without a chart, fingers that cannot touch the object, the time
-/// limit or the search budget, and PlanNotFound for a goal the hand cannot reach by relocating.
+/// for a bad request, an object without a chart, the time limit or the search budget, and
+/// PlanNotFound for a goal the hand cannot reach (no grasp, a finger that touches no candidate,
+/// the motion stuck).
 Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest& request);
 
 /// Step 1 on its own: the initial contacts (u, v) per finger chosen from the geometry (or the
 /// request's explicit ones, checked): reachable with the joint margin, every grasp without one
-/// finger force-closure. Throws strata::Error if no such grasp is found.
+/// finger force-closure. Throws PlanNotFound if no such grasp is found.
 /// On an atlas, (u, v) of each contact's own chart: choose_initial_grasp_coords says which.
 std::vector<Vec2> choose_initial_grasp(const Object& object, const Hand& hand, const PlanRequest& request);
 /// The same contacts with their charts (z = 0).
