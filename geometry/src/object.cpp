@@ -11,12 +11,16 @@
 
 namespace strata {
 
-std::vector<Projection> Object::project_all(const std::vector<Vec3>& points, ProjectionMode mode) const {
-  std::vector<Projection> out(points.size());
+void Object::project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256),
                     [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t i = r.begin(); i != r.end(); ++i) out[i] = project(points[i], mode);
+                      for (std::size_t i = r.begin(); i != r.end(); ++i) sink(i, project(points[i], mode));
                     });
+}
+
+std::vector<Projection> Object::project_all(const std::vector<Vec3>& points, ProjectionMode mode) const {
+  std::vector<Projection> out(points.size());
+  project_each(points, mode, [&](std::size_t i, const Projection& p) { out[i] = p; });
   return out;
 }
 
@@ -49,12 +53,15 @@ SurfaceCoords Object::convert(const SurfaceCoords& coords, int to) const {
   return c;
 }
 
-std::string outside_chart_image(const SurfaceCoords& c) {
+std::string uv_text(const SurfaceCoords& c) {
   std::ostringstream m;
   m.precision(17);
-  m << "(u, v) = (" << c.u << ", " << c.v << ") is outside the part of chart " << c.chart
-    << "'s domain that the chart covers";
+  m << "(u, v) = (" << c.u << ", " << c.v << ")";
   return m.str();
+}
+
+std::string outside_chart_image(const SurfaceCoords& c) {
+  return uv_text(c) + " is outside the part of chart " + std::to_string(c.chart) + "'s domain that the chart covers";
 }
 
 SurfaceCoords normalize_coords(const ChartDomain& d, SurfaceCoords c) {

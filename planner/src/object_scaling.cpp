@@ -49,13 +49,11 @@ Projection ScaledObject::project_near(const Vec3& p, const Projection& previous,
   return scaled(inner_->project_near(center_ + p / scale_, prev, mode), scale_, center_);
 }
 
-std::vector<Projection> ScaledObject::project_all(const std::vector<Vec3>& points, ProjectionMode mode) const {
+void ScaledObject::project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const {
   std::vector<Vec3> inner_points;
   inner_points.reserve(points.size());
   for (const Vec3& p : points) inner_points.push_back(center_ + p / scale_);
-  std::vector<Projection> out = inner_->project_all(inner_points, mode);
-  for (Projection& p : out) p = scaled(std::move(p), scale_, center_);
-  return out;
+  inner_->project_each(inner_points, mode, [&](std::size_t i, const Projection& p) { sink(i, scaled(p, scale_, center_)); });
 }
 
 Lifted ScaledObject::lift(const SurfaceCoords& coords, ProjectionMode mode) const {

@@ -1,4 +1,4 @@
-// strata.Object: make_object, project (Object::project_all) and lift (lift_all) on NumPy arrays.
+// strata.Object: make_object, project (Object::project_each) and lift (lift_all) on NumPy arrays.
 // The batch calls release the GIL for the whole library call and do no per-point Python work.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -19,14 +19,10 @@ namespace {
 
 using namespace pybind11::literals;
 
-// project() hands the library blocks of this many points, not the whole array: project_all's
-// temporaries (Projection and MeshPoint vectors, ~200 bytes a point) then stay a few MB that malloc
-// reuses from block to block, instead of fresh pages faulted in on every call (200k points on
-// armadillo: 1.4x the C++ call's CPU time in one piece, 1.02-1.08x in blocks of 65536; smaller
-// blocks lose some of closest_all's Morton-order locality). Every point's result is closest()'s
-// whatever the block (mesh_projector.cpp), so the numbers do not change.
-constexpr std::size_t kProjectBlock = 65536;
-
+// project() writes each answer straight into the NumPy arrays from the library's worker threads
+// (Object::project_each): no vector of Projection in between, whose ~25 MB per 200k points came
+// from fresh pages on every call in the Python process (1.4x the C++ call's CPU time), and no
+// blocks either (in blocks of 65536 the Morton order shares less: 1.07-1.1x).
 py::dict project(const Object& object, const DoubleArray& points, const std::string& mode_name) {
   const ProjectionMode mode = parse_projection_mode(mode_name);
   check_table(points, "points", 3, 3);
@@ -40,24 +36,17 @@ py::dict project(const Object& object, const DoubleArray& points, const std::str
     py::gil_scoped_release release;
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
     const double* data = points.data();
-    std::vector<Vec3> chunk;
-    for (std::size_t first = 0; first < static_cast<std::size_t>(n); first += kProjectBlock) {
-      const std::size_t count = std::min<std::size_t>(kProjectBlock, n - first);
-      chunk.resize(count);
-      for (std::size_t j = 0; j < count; ++j) chunk[j] = Eigen::Map<const Vec3>(data + 3 * (first + j));
-      const std::vector<Projection> rows = object.project_all(chunk, mode);
-      for (std::size_t j = 0; j < count; ++j) {
-        const Projection& r = rows[j];
-        const std::size_t i = first + j;
-        // Without a chart the command line leaves u, v and chart empty; NaN and -1 are their array forms.
-        pu[i] = r.has_uv ? r.coords.u : nan;
-        pv[i] = r.has_uv ? r.coords.v : nan;
-        pz[i] = r.coords.z;
-        for (int k = 0; k < 3; ++k) pp[3 * i + k] = r.point[k], pn[3 * i + k] = r.normal[k];
-        pf[i] = r.face;
-        pc[i] = r.has_uv ? r.coords.chart : -1;
-      }
-    }
+    std::vector<Vec3> xyz(static_cast<std::size_t>(n));
+    for (std::size_t i = 0; i < xyz.size(); ++i) xyz[i] = Eigen::Map<const Vec3>(data + 3 * i);
+    object.project_each(xyz, mode, [&](std::size_t i, const Projection& r) {
+      // Without a chart the command line leaves u, v and chart empty; NaN and -1 are their array forms.
+      pu[i] = r.has_uv ? r.coords.u : nan;
+      pv[i] = r.has_uv ? r.coords.v : nan;
+      pz[i] = r.coords.z;
+      for (int k = 0; k < 3; ++k) pp[3 * i + k] = r.point[k], pn[3 * i + k] = r.normal[k];
+      pf[i] = r.face;
+      pc[i] = r.has_uv ? r.coords.chart : -1;
+    });
   }
   return py::dict("u"_a = u, "v"_a = v, "z"_a = z, "point"_a = point, "normal"_a = normal, "face"_a = face,
                   "chart"_a = chart);

@@ -64,7 +64,7 @@ def test_egg_project_and_lift_equal_cli(strata_exe, tmp_path, mode):
 def test_armadillo_project_and_lift_equal_cli(strata_exe, mesh_dir, tmp_path):
     path = os.path.join(mesh_dir, "armadillo.off")
     armadillo = strata.Object(path)
-    points = points_around(armadillo, 70_000, seed=2)  # more than one of project()'s blocks (65536)
+    points = points_around(armadillo, 70_000, seed=2)  # several of the CLI's chunks (16384), one Python call
     ours = armadillo.project(points)
     assert (ours["face"] >= 0).all()
     assert_projection_equals_cli(ours, project_with_cli(strata_exe, path, points, tmp_path))

@@ -123,9 +123,9 @@ class CountingSphere : public Object {
   bool has_chart() const override { return true; }
   ChartDomain domain() const override { return sphere_.domain(); }
   Projection project(const Vec3& p, ProjectionMode mode) const override { return sphere_.project(p, mode); }
-  std::vector<Projection> project_all(const std::vector<Vec3>& points, ProjectionMode mode) const override {
+  void project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const override {
     ++batches;
-    return Object::project_all(points, mode);
+    Object::project_each(points, mode, sink);
   }
   Lifted lift(const SurfaceCoords& c, ProjectionMode mode) const override { return sphere_.lift(c, mode); }
   Reach reach(ProjectionMode mode) const override { return sphere_.reach(mode); }

@@ -301,6 +301,7 @@ TEST(PlanJob, AtlasThatFindsNoPlanFallsBackToTheDiskParameterisation) {
   job.object = std::string(STRATA_MESH_DIR) + "/cactus.off";
   job.angle_deg = 90;
   job.dt = 0.002;
+  job.time_limit = strata::test::test_time_limit();
   const PlanRun run = run_plan(prepare_plan(job));
   EXPECT_EQ(run.first_try_failure.rfind("goal not reachable", 0), 0u) << run.first_try_failure;
   EXPECT_NE(run.plan.object_name.find("chart parameterization"), std::string::npos) << run.plan.object_name;
@@ -331,6 +332,7 @@ TEST(PlanJob, NoDiskParameterisationLeavesTheAtlasReason) {
   PlanJob job;
   job.object = std::string(STRATA_MESH_DIR) + "/knot1.off";
   job.angle_deg = 90;
+  job.time_limit = strata::test::test_time_limit();
   try {
     run_plan(prepare_plan(job));
     FAIL() << "expected PlanNotFound";

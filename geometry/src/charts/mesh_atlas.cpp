@@ -208,8 +208,8 @@ SurfaceCoords MeshAtlas::convert(const SurfaceCoords& coords, int to) const {
     throw Error(outside_chart_image(coords));
   const int local = impl_->local_face(to, l.face);
   if (local < 0)
-    throw Error("the point (" + std::to_string(coords.u) + ", " + std::to_string(coords.v) + ") of chart " +
-                std::to_string(coords.chart) + " is not in chart " + std::to_string(to));
+    throw Error("the point " + uv_text(coords) + " of chart " + std::to_string(coords.chart) + " is not in chart " +
+                std::to_string(to));
   const Vec2 uv = impl_->charts[to].uv(local, l.barycentric);
   return SurfaceCoords{uv.x(), uv.y(), coords.z, to};
 }

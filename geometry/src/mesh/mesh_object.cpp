@@ -270,17 +270,16 @@ Projection MeshObject::project_near(const Vec3& p, const Projection& previous, P
   return impl_->from_shell(smooth_shell().project_near(p, s));
 }
 
-std::vector<Projection> MeshObject::project_all(const std::vector<Vec3>& points, ProjectionMode mode) const {
+void MeshObject::project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const {
   if (mode != ProjectionMode::closest) {
     impl_->require_chart();
     smooth_shell();  // build (or fail) once, before the parallel loop
-    return Object::project_all(points, mode);
+    return Object::project_each(points, mode, sink);
   }
   for (const Vec3& p : points) require(p.allFinite(), "point to project must have finite coordinates");
-  const std::vector<MeshPoint> m = impl_->projector.closest_all(points);
-  std::vector<Projection> out(m.size());
-  for (std::size_t i = 0; i < m.size(); ++i) out[i] = impl_->from_closest(m[i]);
-  return out;
+  // (u, v) added where each answer is found, on its thread: after the search, one after another,
+  // they took ~10 % of its wall time (200k points on armadillo).
+  impl_->projector.closest_each(points, [&](std::size_t i, const MeshPoint& m) { sink(i, impl_->from_closest(m)); });
 }
 
 Lifted MeshObject::lift(const SurfaceCoords& coords, ProjectionMode mode) const {

@@ -187,6 +187,13 @@ MeshPoint MeshProjector::closest_near(const Vec3& p, const MeshPoint& previous) 
 }
 
 std::vector<MeshPoint> MeshProjector::closest_all(const std::vector<Vec3>& points) const {
+  std::vector<MeshPoint> out(points.size());
+  closest_each(points, [&](std::size_t i, const MeshPoint& m) { out[i] = m; });
+  return out;
+}
+
+void MeshProjector::closest_each(const std::vector<Vec3>& points,
+                                 const std::function<void(std::size_t, const MeshPoint&)>& sink) const {
   for (std::size_t i = 0; i < points.size(); ++i)
     if (!valid_point(points[i]))
       throw Error("mesh projection: point " + std::to_string(i) +
@@ -197,15 +204,17 @@ std::vector<MeshPoint> MeshProjector::closest_all(const std::vector<Vec3>& point
   // written in input order and each is closest()'s, so the order changes nothing but the time.
   // Below ~4096 points the points are too sparse to share much and sorting costs more than it saves.
   constexpr std::size_t kSortFrom = 4096;
-  std::vector<MeshPoint> out(points.size());
   auto run = [&](auto&& index) {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 64), [&](const tbb::blocked_range<std::size_t>& r) {
-      for (std::size_t k = r.begin(); k != r.end(); ++k) out[index(k)] = closest(points[index(k)]);
+      for (std::size_t k = r.begin(); k != r.end(); ++k) {
+        const std::size_t i = index(k);
+        sink(i, closest(points[i]));
+      }
     });
   };
   if (points.size() < kSortFrom) {
     run([](std::size_t k) { return k; });
-    return out;
+    return;
   }
   const Box3& box = impl_->box;
   std::vector<std::pair<std::uint64_t, std::size_t>> order(points.size());
@@ -214,7 +223,6 @@ std::vector<MeshPoint> MeshProjector::closest_all(const std::vector<Vec3>& point
   });
   tbb::parallel_sort(order.begin(), order.end());
   run([&](std::size_t k) { return order[k].second; });
-  return out;
 }
 
 double MeshProjector::winding_number(const Vec3& p) const {

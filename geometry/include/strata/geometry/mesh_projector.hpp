@@ -2,6 +2,7 @@
 // Exact closest-point projection onto a triangle mesh. Embree's BVH finds the
 // candidates; distances are then computed in double precision, so results equal a
 // brute-force double-precision closest point. Embree and CGAL stay in the .cpp.
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -48,6 +49,9 @@ class MeshProjector {
   MeshPoint closest_near(const Vec3& p, const MeshPoint& previous) const;
   /// closest() for every point, on all cores, in input order.
   std::vector<MeshPoint> closest_all(const std::vector<Vec3>& points) const;
+  /// sink(i, closest(points[i])) for every i, on all cores: once per point, from any thread, in no
+  /// fixed order (closest_all without the vector of answers, for callers that store them elsewhere).
+  void closest_each(const std::vector<Vec3>& points, const std::function<void(std::size_t, const MeshPoint&)>& sink) const;
 
   /// Generalised winding number of the mesh around p (1 inside, 0 outside a closed mesh).
   double winding_number(const Vec3& p) const;

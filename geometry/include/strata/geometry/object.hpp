@@ -2,6 +2,8 @@
 // strata::Object: anything a fingertip can be projected onto and lifted from.
 // Analytic surfaces (surface.hpp) and meshed objects (mesh_object.hpp) implement it;
 // fictitious/, planner/ and the command line use only this interface.
+#include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,9 +60,14 @@ class Object {
     return project(p, mode);
   }
 
-  /// Batch projection on all cores (TBB); results in input order.
-  virtual std::vector<Projection> project_all(const std::vector<Vec3>& points,
-                                              ProjectionMode mode = ProjectionMode::closest) const;
+  /// Receives the answer for points[i] of a batch: called once per point, from any thread, in no fixed order.
+  using ProjectionSink = std::function<void(std::size_t i, const Projection& answer)>;
+  /// Batch projection on all cores (TBB): sink(i, project(points[i], mode)) for every i. The one
+  /// batch entry point subclasses override (MeshObject: the tree's Morton-ordered batch).
+  virtual void project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const;
+  /// project_each into a vector, in input order.
+  std::vector<Projection> project_all(const std::vector<Vec3>& points,
+                                      ProjectionMode mode = ProjectionMode::closest) const;
 
   /// Lift (u, v, z) of chart coords.chart to space (v wrapped into a periodic domain, as
   /// normalize_coords). Throws strata::Error without a chart or outside the domain.
@@ -95,5 +102,7 @@ SurfaceCoords normalize_coords(const ChartDomain& domain, SurfaceCoords coords);
 /// triangles cover (uv_distance > kChartImageTolerance): what convert, charts_at and the
 /// planner's lift say.
 std::string outside_chart_image(const SurfaceCoords& coords);
+/// "(u, v) = (u, v)" with 17 significant digits (round-trip), for messages about a chart point.
+std::string uv_text(const SurfaceCoords& coords);
 
 }  // namespace strata
