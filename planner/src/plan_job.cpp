@@ -109,15 +109,16 @@ PlanSetup prepare_plan(const PlanJob& job) {
   setup.object = make_object(job.object, job.chart == "auto" ? "auto-atlas" : job.chart, job.chart_cache);
   // The planner's own check sees the fitted wrapper only ("has no (u, v) chart"); the mesh knows
   // why it has none and what the user can supply instead.
-  const auto* mesh = dynamic_cast<const MeshObject*>(setup.object.get());
-  if (mesh && !mesh->has_chart()) throw Error(mesh->no_chart_reason() + " (the planner moves fingers in chart coordinates)");
-  // Some meshes plan on their disk parameterisation and not on their atlas (bear, bull, cactus
-  // at 90 deg: docs/planner.md, "Atlases"), so "auto" keeps it as a second try.
-  if (mesh && mesh->atlas() && job.chart == "auto")
-    setup.fallback_object = [path = std::filesystem::absolute(job.object).string(), cache = job.chart_cache, fit] {
-      std::unique_ptr<Object> object = make_object(path, "parameterization", cache);
-      return fit ? fit_to_egg(std::move(object)) : std::move(object);
-    };
+  if (const auto* mesh = dynamic_cast<const MeshObject*>(setup.object.get())) {
+    if (!mesh->has_chart()) throw Error(mesh->no_chart_reason() + " (the planner moves fingers in chart coordinates)");
+    // Some meshes plan on their disk parameterisation and not on their atlas (bear, bull, cactus
+    // at 90 deg: docs/planner.md, "Atlases"), so "auto" keeps it as a second try.
+    if (mesh->atlas() && job.chart == "auto")
+      setup.fallback_object = [path = std::filesystem::absolute(job.object).string(), cache = job.chart_cache, fit] {
+        std::unique_ptr<Object> object = make_object(path, "parameterization", cache);
+        return fit ? fit_to_egg(std::move(object)) : std::move(object);
+      };
+  }
   if (fit) setup.object = fit_to_egg(std::move(setup.object));
 
   request.lift_height = job.height ? *job.height : default_lift_height(*setup.object);

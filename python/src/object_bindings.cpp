@@ -3,10 +3,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include "arrays.hpp"
 #include "bindings.hpp"
@@ -22,7 +22,8 @@ using namespace pybind11::literals;
 // project() writes each answer straight into the NumPy arrays from the library's worker threads
 // (Object::project_each): no vector of Projection in between, whose ~25 MB per 200k points came
 // from fresh pages on every call in the Python process (1.4x the C++ call's CPU time), and no
-// blocks either (in blocks of 65536 the Morton order shares less: 1.07-1.1x).
+// blocks either (blocks of 65536, with the (u, v) and the copy-out one after another, took
+// 1.07-1.1x; one whole array keeps the Morton order of all points).
 py::dict project(const Object& object, const DoubleArray& points, const std::string& mode_name) {
   const ProjectionMode mode = parse_projection_mode(mode_name);
   check_table(points, "points", 3, 3);

@@ -88,15 +88,20 @@ TEST(PlanMesh, EllipsoidMeshFullTurn) {
 
 // A fitted mesh projects a batch through the mesh's own batch path: the same answers as one
 // point at a time, bit for bit (seeded points around it; for smooth mode, points inside the
-// shell: each closest point moved along its normal by up to half the shell's reach).
+// shell: each closest point moved along its normal by up to half the shell's reach). 5000 points:
+// more than MeshProjector::closest_each's 4096, so the batch runs in Morton order and adds each
+// answer's chart and (u, v) on the worker threads. Smooth mode: the first 500 near points (of
+// 5000, one lies outside the shell though closer to the mesh than its half-thickness, where the
+// interpolated normal is shorter than 1: docs/smooth-shell.md, "The inverse", step 6).
 TEST(ScaledObject, BatchProjectionEqualsOnePointAtATime) {
   const auto object = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/fandisk.off", "atlas"));
   std::mt19937 rng(20261220);
   std::uniform_real_distribution<double> coord(-1.6, 1.6), unit(-1, 1);
-  std::vector<Vec3> far(500), near;
+  std::vector<Vec3> far(5000), near;
   for (Vec3& p : far) p = Vec3(coord(rng), coord(rng), coord(rng));
   const double reach = std::min(object->reach(ProjectionMode::smooth).outside, object->reach(ProjectionMode::smooth).inside);
   for (const Projection& p : object->project_all(far)) near.push_back(p.point + 0.5 * reach * unit(rng) * p.normal);
+  near.resize(500);
   for (const auto& [points, mode] : {std::pair{far, ProjectionMode::closest}, std::pair{near, ProjectionMode::smooth}}) {
     const std::vector<Projection> batch = object->project_all(points, mode);
     ASSERT_EQ(batch.size(), points.size());
@@ -110,6 +115,8 @@ TEST(ScaledObject, BatchProjectionEqualsOnePointAtATime) {
       EXPECT_EQ(batch[k].face, one.face) << k;
       EXPECT_EQ(batch[k].normal, one.normal) << k;
       EXPECT_EQ(batch[k].has_uv, one.has_uv) << k;
+      EXPECT_EQ(batch[k].barycentric, one.barycentric) << k;
+      EXPECT_EQ(batch[k].ties, one.ties) << k;
     }
   }
 }

@@ -5,6 +5,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <cmath>
+#include <mutex>
 #include <sstream>
 
 #include "internal/chart_cache.hpp"
@@ -223,7 +224,18 @@ struct MeshChart::Impl {
   ChartDomain domain;
   int orientation = 1;
   double covered_area = 0;
-  detail::UvBvh bvh;
+  detail::UvBvh bvh;  // built by the check, else on the first locate (tree())
+  bool bvh_built = false;
+  std::once_flag bvh_once;
+
+  // The (u, v) tree, built at most once, by whichever thread locates first. A chart read from the
+  // cache skips its check and builds it only when needed: `strata project` never locates.
+  const detail::UvBvh& tree() {
+    std::call_once(bvh_once, [this] {
+      if (!bvh_built) bvh.build(uv);
+    });
+    return bvh;
+  }
 
   // Keeps checked corners with their domain, orientation and covered area.
   void keep(std::vector<Tri> corner_uv, const ChartDomain& d) {
@@ -245,15 +257,15 @@ std::optional<MeshChart> MeshChart::if_bijective(std::vector<Tri> corner_uv, con
   auto impl = std::make_unique<Impl>();
   found = run_check(corner_uv, domain, impl->bvh);  // the BVH locate() uses afterwards
   if (!found.ok()) return std::nullopt;
+  impl->bvh_built = true;
   impl->keep(std::move(corner_uv), domain);
   return MeshChart(std::move(impl));
 }
 
 // if_bijective without the check: the corners were checked by this build of strata before (the chart
-// cache trusts a file only then). The same chart, BVH included.
+// cache trusts a file only then). The same chart; its BVH is built on the first locate().
 MeshChart detail::CheckedChart::make(std::vector<Tri> corner_uv, const ChartDomain& domain) {
   auto impl = std::make_unique<MeshChart::Impl>();
-  impl->bvh.build(corner_uv);
   impl->keep(std::move(corner_uv), domain);
   return MeshChart(std::move(impl));
 }
@@ -322,7 +334,7 @@ ChartLocation MeshChart::locate(double u, double v) const {
   constexpr double kInsideTol = 1e-12;  // barycentric slack for points on edges
   for (double vq : candidates) {
     const Vec2 q(u, vq);
-    impl_->bvh.for_each_containing(q, 1e-14 * std::max(1.0, std::abs(vq)), [&](int f) {
+    impl_->tree().for_each_containing(q, 1e-14 * std::max(1.0, std::abs(vq)), [&](int f) {
       const Vec3 b = barycentric(impl_->uv[f], q);
       const double m = b.minCoeff();
       if (std::isfinite(m) && m >= -kInsideTol && m > best_min) {
@@ -346,7 +358,7 @@ ChartLocation MeshChart::locate(double u, double v) const {
   best.uv_distance = std::numeric_limits<double>::infinity();
   for (double vq : candidates) {
     const Vec2 q(u, vq);
-    impl_->bvh.nearest(q, [&](int f) {
+    impl_->tree().nearest(q, [&](int f) {
       auto [dist, b] = closest_in_triangle(impl_->uv[f], q);
       if (dist < best.uv_distance) {
         best.uv_distance = dist;

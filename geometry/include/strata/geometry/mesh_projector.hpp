@@ -50,7 +50,8 @@ class MeshProjector {
   /// closest() for every point, on all cores, in input order.
   std::vector<MeshPoint> closest_all(const std::vector<Vec3>& points) const;
   /// sink(i, closest(points[i])) for every i, on all cores: once per point, from any thread, in no
-  /// fixed order (closest_all without the vector of answers, for callers that store them elsewhere).
+  /// fixed order, concurrently for different i (closest_all without the vector of answers, for
+  /// callers that store them elsewhere). A bad point throws before any reaches the sink.
   void closest_each(const std::vector<Vec3>& points, const std::function<void(std::size_t, const MeshPoint&)>& sink) const;
 
   /// Generalised winding number of the mesh around p (1 inside, 0 outside a closed mesh).

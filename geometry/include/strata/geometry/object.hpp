@@ -60,12 +60,14 @@ class Object {
     return project(p, mode);
   }
 
-  /// Receives the answer for points[i] of a batch: called once per point, from any thread, in no fixed order.
+  /// Receives the answer for points[i] of a batch: called once per point, from any thread, in no
+  /// fixed order, concurrently for different i (so it must be safe to call that way).
   using ProjectionSink = std::function<void(std::size_t i, const Projection& answer)>;
   /// Batch projection on all cores (TBB): sink(i, project(points[i], mode)) for every i. The one
-  /// batch entry point subclasses override (MeshObject: the tree's Morton-ordered batch).
+  /// batch entry point subclasses override (MeshObject: the tree's Morton-ordered batch). If a
+  /// point fails, its strata::Error propagates; some other points may have reached the sink.
   virtual void project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const;
-  /// project_each into a vector, in input order.
+  /// project_each into a vector, in input order. Not virtual (since December 2026): override project_each.
   std::vector<Projection> project_all(const std::vector<Vec3>& points,
                                       ProjectionMode mode = ProjectionMode::closest) const;
 
