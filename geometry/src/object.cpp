@@ -11,7 +11,7 @@
 
 namespace strata {
 
-void Object::project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const {
+void Object::project_each(std::span<const Vec3> points, ProjectionMode mode, const ProjectionSink& sink) const {
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, points.size(), 256),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t i = r.begin(); i != r.end(); ++i) sink(i, project(points[i], mode));

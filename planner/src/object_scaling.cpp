@@ -49,7 +49,7 @@ Projection ScaledObject::project_near(const Vec3& p, const Projection& previous,
   return scaled(inner_->project_near(center_ + p / scale_, prev, mode), scale_, center_);
 }
 
-void ScaledObject::project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const {
+void ScaledObject::project_each(std::span<const Vec3> points, ProjectionMode mode, const ProjectionSink& sink) const {
   std::vector<Vec3> inner_points;
   inner_points.reserve(points.size());
   for (const Vec3& p : points) inner_points.push_back(center_ + p / scale_);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "arrays.hpp"
@@ -36,9 +37,10 @@ py::dict project(const Object& object, const DoubleArray& points, const std::str
   {
     py::gil_scoped_release release;
     constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-    const double* data = points.data();
-    std::vector<Vec3> xyz(static_cast<std::size_t>(n));
-    for (std::size_t i = 0; i < xyz.size(); ++i) xyz[i] = Eigen::Map<const Vec3>(data + 3 * i);
+    // The points are read in place: a C-contiguous, aligned (n, 3) float64 array (check_table and
+    // DoubleArray's flags make it one) has the layout of n Vec3s.
+    static_assert(sizeof(Vec3) == 3 * sizeof(double) && alignof(Vec3) == alignof(double));
+    const std::span<const Vec3> xyz(reinterpret_cast<const Vec3*>(points.data()), static_cast<std::size_t>(n));
     object.project_each(xyz, mode, [&](std::size_t i, const Projection& r) {
       // Without a chart the command line leaves u, v and chart empty; NaN and -1 are their array forms.
       pu[i] = r.has_uv ? r.coords.u : nan;

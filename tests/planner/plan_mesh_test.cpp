@@ -130,7 +130,7 @@ class CountingSphere : public Object {
   bool has_chart() const override { return true; }
   ChartDomain domain() const override { return sphere_.domain(); }
   Projection project(const Vec3& p, ProjectionMode mode) const override { return sphere_.project(p, mode); }
-  void project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const override {
+  void project_each(std::span<const Vec3> points, ProjectionMode mode, const ProjectionSink& sink) const override {
     ++batches;
     Object::project_each(points, mode, sink);
   }

@@ -270,7 +270,7 @@ Projection MeshObject::project_near(const Vec3& p, const Projection& previous, P
   return impl_->from_shell(smooth_shell().project_near(p, s));
 }
 
-void MeshObject::project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const {
+void MeshObject::project_each(std::span<const Vec3> points, ProjectionMode mode, const ProjectionSink& sink) const {
   if (mode != ProjectionMode::closest) {
     impl_->require_chart();
     smooth_shell();  // build (or fail) once, before the parallel loop

@@ -192,7 +192,7 @@ std::vector<MeshPoint> MeshProjector::closest_all(const std::vector<Vec3>& point
   return out;
 }
 
-void MeshProjector::closest_each(const std::vector<Vec3>& points,
+void MeshProjector::closest_each(std::span<const Vec3> points,
                                  const std::function<void(std::size_t, const MeshPoint&)>& sink) const {
   for (std::size_t i = 0; i < points.size(); ++i)
     if (!valid_point(points[i]))

@@ -59,7 +59,7 @@ class MeshObject final : public Object {
   Projection project_near(const Vec3& p, const Projection& previous,
                           ProjectionMode mode = ProjectionMode::closest) const override;
   /// All points on all cores; closest mode by MeshProjector::closest_each (Morton order).
-  void project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const override;
+  void project_each(std::span<const Vec3> points, ProjectionMode mode, const ProjectionSink& sink) const override;
   /// (u, v) -> (face, b) by MeshChart::locate (clamped in pole caps and gaps); closest: x(b) + z * face normal,
   /// smooth: SmoothShell::lift. Throws strata::Error without a chart or outside the domain.
   Lifted lift(const SurfaceCoords& coords, ProjectionMode mode = ProjectionMode::closest) const override;

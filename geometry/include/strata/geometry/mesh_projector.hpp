@@ -4,6 +4,7 @@
 // brute-force double-precision closest point. Embree and CGAL stay in the .cpp.
 #include <functional>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "strata/geometry/mesh.hpp"
@@ -52,7 +53,7 @@ class MeshProjector {
   /// sink(i, closest(points[i])) for every i, on all cores: once per point, from any thread, in no
   /// fixed order, concurrently for different i (closest_all without the vector of answers, for
   /// callers that store them elsewhere). A bad point throws before any reaches the sink.
-  void closest_each(const std::vector<Vec3>& points, const std::function<void(std::size_t, const MeshPoint&)>& sink) const;
+  void closest_each(std::span<const Vec3> points, const std::function<void(std::size_t, const MeshPoint&)>& sink) const;
 
   /// Generalised winding number of the mesh around p (1 inside, 0 outside a closed mesh).
   double winding_number(const Vec3& p) const;

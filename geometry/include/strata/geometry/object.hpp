@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -66,7 +67,7 @@ class Object {
   /// Batch projection on all cores (TBB): sink(i, project(points[i], mode)) for every i. The one
   /// batch entry point subclasses override (MeshObject: the tree's Morton-ordered batch). If a
   /// point fails, its strata::Error propagates; some other points may have reached the sink.
-  virtual void project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const;
+  virtual void project_each(std::span<const Vec3> points, ProjectionMode mode, const ProjectionSink& sink) const;
   /// project_each into a vector, in input order. Not virtual (since December 2026): override project_each.
   std::vector<Projection> project_all(const std::vector<Vec3>& points,
                                       ProjectionMode mode = ProjectionMode::closest) const;

@@ -27,7 +27,7 @@ class ScaledObject : public Object {
   Projection project_near(const Vec3& p, const Projection& previous,
                           ProjectionMode mode = ProjectionMode::closest) const override;
   /// The inner object's batch path (e.g. MeshObject's tree batch), scaled.
-  void project_each(const std::vector<Vec3>& points, ProjectionMode mode, const ProjectionSink& sink) const override;
+  void project_each(std::span<const Vec3> points, ProjectionMode mode, const ProjectionSink& sink) const override;
   Lifted lift(const SurfaceCoords& coords, ProjectionMode mode = ProjectionMode::closest) const override;
   Reach reach(ProjectionMode mode = ProjectionMode::closest) const override;
   /// A positive scaling and a translation keep a convex solid convex.
