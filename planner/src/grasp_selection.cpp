@@ -5,10 +5,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <iterator>
+#include <memory>
 #include <numeric>
 
 #include "strata/geometry/error.hpp"
+#include "surface_routes.hpp"
 
 namespace strata::detail {
 namespace {
@@ -42,6 +45,8 @@ constexpr int kMaxStretchSplits = 16;
 constexpr int kWideRounds = 8;
 // On an atlas: the charts holding both contacts that a relocation path is tried in, at most.
 constexpr std::size_t kMaxPathCharts = 3;
+// A staircase step between two points that share no chart is halved at most this often.
+constexpr int kMaxStairSplits = 6;
 
 // `to` moved by whole periods of a v-periodic chart to its copy nearest `from`: the shortest way round.
 Vec2 nearest_copy(const PlannerContext& ctx, int chart, const Vec2& from, Vec2 to) {
@@ -294,10 +299,28 @@ std::vector<ChartLeg> l_shape(int chart, const Vec2& a, const Vec2& b, bool u_fi
   return {{chart, a, corner, {}}, {chart, corner, b, {}}};
 }
 
+}  // namespace
+
+// The surface routes of one relocation choice (one finger, pose and start contact), per lift
+// height, built when a staircase first needs them.
+struct RouteCache {
+  const PlannerContext& ctx;
+  SurfaceSample from;
+  std::vector<std::pair<double, std::unique_ptr<SurfaceRoutes>>> by_height;
+  SurfaceRoutes& at(double h, std::function<bool(int)> usable) {
+    for (auto& [height, r] : by_height)
+      if (height == h) return *r;
+    by_height.emplace_back(h, std::make_unique<SurfaceRoutes>(ctx, from, std::move(usable)));
+    return *by_height.back().second;
+  }
+};
+
+namespace {
+
 // The relocation path of check_relocation_path with the fingertip lifted to h.
 RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
                               const SurfaceSample& from_sample, const SurfaceSample& to_sample,
-                              const std::vector<JointVec>* others, double h) {
+                              const std::vector<JointVec>* others, double h, RouteCache* routes) {
   const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(finger)];
   // A free finger carries no load: its path only needs half the margin (but stays inside the limits).
   const double margin = 0.5 * ctx.request.joint_margin;
@@ -395,13 +418,15 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
     } catch (const OutsideChartImage&) {
     }
   };
+  // With `routes`, only the route over the surface (the caller tried everything else first).
   // In each chart holding both contacts (on an atlas, relabelled into it): u then v, or v then u.
-  for (const int chart : shared_charts(ctx, from_sample, to_sample)) {
-    const Vec2 from = relabelled(ctx, from_sample, chart).uv;
-    const Vec2 to = nearest_copy(ctx, chart, from, relabelled(ctx, to_sample, chart).uv);
-    for (bool u_first : {true, false}) try_path(l_shape(chart, from, to, u_first));
-    if (best.ok) return best;
-  }
+  if (routes == nullptr)
+    for (const int chart : shared_charts(ctx, from_sample, to_sample)) {
+      const Vec2 from = relabelled(ctx, from_sample, chart).uv;
+      const Vec2 to = nearest_copy(ctx, chart, from, relabelled(ctx, to_sample, chart).uv);
+      for (bool u_first : {true, false}) try_path(l_shape(chart, from, to, u_first));
+      if (best.ok) return best;
+    }
   if (ctx.candidate_source != CandidateSource::surface_spread) return best;
   // On a chart that squeezes the surface, both L-shaped paths often sweep over far parts of the
   // object (docs/planner.md); on an atlas, far contacts share no chart. Then: a staircase along
@@ -410,27 +435,79 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
   // stays near the surface between them. On an atlas each step runs in a chart holding both its
   // ends (the current one if it can), relabelled while lifted.
   const Vec3 p0 = ctx.surface(from_sample.uv, from_sample.chart).point, p1 = ctx.surface(to_sample.uv, to_sample.chart).point;
-  const int steps = std::max(2, static_cast<int>(std::ceil((p1 - p0).norm() / kChordStep)));
   std::vector<ChartLeg> legs;
   SurfaceSample at = from_sample;
-  for (int k = 1; k <= steps; ++k) {
-    SurfaceSample w = to_sample;
-    if (k < steps) {
-      const Projection pr = ctx.object.project(p0 + (p1 - p0) * (double(k) / steps), ProjectionMode::closest);
-      if (!pr.has_uv) return best;
-      w.uv = Vec2(pr.coords.u, pr.coords.v);
-      w.chart = pr.coords.chart;
-    }
+  Vec3 at_point = p0;
+  // Appends the step from `at` to w (surface point pw), u then v in a chart holding both, and
+  // makes w the new `at`. Where no chart holds both (an atlas's charts can overlap by less than a
+  // step), the step goes through the surface point closest to the middle of the two, halving at
+  // most kMaxStairSplits times.
+  auto step_to = [&](auto&& self, SurfaceSample w, const Vec3& pw, int depth) -> bool {
     const std::vector<int> charts = shared_charts(ctx, at, w);
-    if (charts.empty()) return best;
+    if (charts.empty()) {
+      if (depth >= kMaxStairSplits) return false;
+      const Projection pr = ctx.object.project(0.5 * (at_point + pw), ProjectionMode::closest);
+      if (!pr.has_uv) return false;
+      SurfaceSample m = w;
+      m.uv = Vec2(pr.coords.u, pr.coords.v);
+      m.chart = pr.coords.chart;
+      return self(self, m, pr.point, depth + 1) && self(self, w, pw, depth + 1);
+    }
     at = relabelled(ctx, at, charts.front());
     w = relabelled(ctx, w, charts.front());
     w.uv = nearest_copy(ctx, w.chart, at.uv, w.uv);  // each step the short way round
     for (const ChartLeg& g : l_shape(w.chart, at.uv, w.uv, true))
       if (g.end != g.start) legs.push_back(g);
     at = w;
+    at_point = pw;
+    return true;
+  };
+  // The staircase through `waypoints` (samples and their surface points) to the target.
+  auto staircase = [&](const std::vector<std::pair<SurfaceSample, Vec3>>& waypoints) {
+    legs.clear();
+    at = from_sample;
+    at_point = p0;
+    for (const auto& [w, pw] : waypoints)
+      if (!step_to(step_to, w, pw, 0)) return;
+    if (step_to(step_to, to_sample, p1, 0) && !legs.empty()) try_path(legs);
+  };
+  // First the chord: a waypoint every kChordStep along the segment between the contacts.
+  if (routes == nullptr) {
+    const int steps = std::max(2, static_cast<int>(std::ceil((p1 - p0).norm() / kChordStep)));
+    std::vector<std::pair<SurfaceSample, Vec3>> waypoints;
+    bool on_surface = true;
+    for (int k = 1; k < steps && on_surface; ++k) {
+      const Projection pr = ctx.object.project(p0 + (p1 - p0) * (double(k) / steps), ProjectionMode::closest);
+      on_surface = pr.has_uv;
+      SurfaceSample w = to_sample;
+      w.uv = Vec2(pr.coords.u, pr.coords.v);
+      w.chart = pr.coords.chart;
+      waypoints.emplace_back(w, pr.point);
+    }
+    if (on_surface) staircase(waypoints);
+    if (best.ok) return best;
   }
-  if (!legs.empty()) try_path(legs);
+  // Else a route over the surface through the candidates whose lifted point the finger reaches
+  // (surface_routes.hpp): where the chord's closest points jump across a gap (no chart holds
+  // both sides), or where the chord's way leaves the finger's workspace.
+  if (routes == nullptr) return best;
+  // By value: the routes outlive this call (later path checks of the same choice reuse them).
+  SurfaceRoutes& via = routes->at(h, [&ctx, &f, pose, finger, h, margin](int c) {
+    const SurfaceSample& s = ctx.candidates[static_cast<std::size_t>(c)];
+    try {
+      return some_branch_with_margin(f, pose.apply(ctx.tip(finger, s.uv, h, s.chart)), margin);
+    } catch (const OutsideChartImage&) {
+      return false;
+    }
+  });
+  const std::vector<int> route = via.route(to_sample);
+  if (route.empty()) return best;
+  std::vector<std::pair<SurfaceSample, Vec3>> waypoints;
+  for (const int c : route) {
+    const SurfaceSample& s = ctx.candidates[static_cast<std::size_t>(c)];
+    if ((s.point - p1).norm() > 0) waypoints.emplace_back(s, s.point);
+  }
+  staircase(waypoints);
   return best;
 }
 
@@ -438,14 +515,14 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
 
 RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
                                      const SurfaceSample& from_sample, const SurfaceSample& to_sample,
-                                     const std::vector<JointVec>* others) {
+                                     const std::vector<JointVec>* others, RouteCache* routes) {
   // The requested height first; if no path clears the object there, a higher one: over a
   // recess or between protrusions the fingertip at height h comes closer than h/2 to the object,
   // higher up the smoothed lift keeps more of its height (docs/planner.md, "Relocation").
   const double h = lift_to_height(ctx, finger, from_sample);
   RelocationPath path;
   for (const double factor : kLiftHeightFactors) {
-    path = path_at_height(ctx, finger, pose, q_start, from_sample, to_sample, others, factor * h);
+    path = path_at_height(ctx, finger, pose, q_start, from_sample, to_sample, others, factor * h, routes);
     if (path.ok) break;
   }
   return path;
@@ -700,6 +777,7 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
   // Path checks (and the help screen) depend only on the candidate: done at most once each.
   std::vector<signed char> path_ok(nc, -1), relocatable(nc, -1);
   std::vector<RelocationPath> paths(nc);
+  RouteCache routes{ctx, contacts[fi], {}};
   struct Pass {
     int threshold;
     bool keep_relocatable;
@@ -714,55 +792,64 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
   const bool thorough = ctx.keep_relocatable;
   const int max_tries = thorough ? static_cast<int>(nc) : help < 0 ? 16 : 48;
   const int help_edges = thorough ? ctx.request.cone_edges : kScreenEdges;
-  for (const Pass& pass : passes) {
-    const int threshold = pass.threshold;
-    int tried = 0;
-    for (std::size_t k = 0; k < nc; ++k) {
-      const std::size_t c = static_cast<std::size_t>(order[k]);
-      if (!decided(lazy[c], threshold)) prepare(k, k + kBlock, threshold, high);  // high >= threshold
-      if (!member(lazy[c], threshold)) continue;
-      // A relocation must move the finger (not lift it and put it down where it was).
-      if ((ctx.candidates[c].point - contacts[fi].point).norm() < ctx.min_relocation) continue;
-      if (banned && std::find(banned->begin(), banned->end(), static_cast<int>(c)) != banned->end()) continue;
-      if (++tried > max_tries) break;
-      if (pass.keep_relocatable) {
-        if (relocatable[c] < 0) {
-          // Every grasp with one other finger away, after the move (the one without this
-          // finger is the caller's hold grasp).
-          std::vector<SurfaceSample> after = contacts;
-          after[fi] = ctx.candidates[c];
-          relocatable[c] = ctx.min_hold_epsilon(after, finger, kScreenEdges) >= ctx.request.min_epsilon ? 1 : 0;
+  // Surface routes (surface_routes.hpp) only if no candidate's path works without them: where
+  // the chord's staircase works it is shorter, and choices that plan today stay as they are
+  // (fandisk 360 degrees took longer paths into a dead end when routes came first).
+  std::vector<char> retry(nc, 0);
+  for (const bool with_routes : {false, true}) {
+    if (with_routes && ctx.candidate_source != CandidateSource::surface_spread) break;
+    for (const Pass& pass : passes) {
+      const int threshold = pass.threshold;
+      int tried = 0;
+      for (std::size_t k = 0; k < nc; ++k) {
+        const std::size_t c = static_cast<std::size_t>(order[k]);
+        if (!decided(lazy[c], threshold)) prepare(k, k + kBlock, threshold, high);  // high >= threshold
+        if (!member(lazy[c], threshold)) continue;
+        // A relocation must move the finger (not lift it and put it down where it was).
+        if ((ctx.candidates[c].point - contacts[fi].point).norm() < ctx.min_relocation) continue;
+        if (banned && std::find(banned->begin(), banned->end(), static_cast<int>(c)) != banned->end()) continue;
+        if (++tried > max_tries) break;
+        if (pass.keep_relocatable) {
+          if (relocatable[c] < 0) {
+            // Every grasp with one other finger away, after the move (the one without this
+            // finger is the caller's hold grasp).
+            std::vector<SurfaceSample> after = contacts;
+            after[fi] = ctx.candidates[c];
+            relocatable[c] = ctx.min_hold_epsilon(after, finger, kScreenEdges) >= ctx.request.min_epsilon ? 1 : 0;
+          }
+          if (relocatable[c] != 1) continue;
         }
-        if (relocatable[c] != 1) continue;
+        if (path_ok[c] < 0 || (with_routes && retry[c])) {
+          path_ok[c] = 0;
+          retry[c] = 0;
+          const SurfaceSample& cand = ctx.candidates[c];
+          bool screen = true;
+          if (help >= 0) {
+            std::vector<SurfaceSample> rest;
+            for (int j = 0; j < ctx.fingers; ++j)
+              if (j != help) rest.push_back(j == finger ? cand : contacts[static_cast<std::size_t>(j)]);
+            screen = ctx.epsilon(rest, help_edges) >= ctx.request.min_epsilon;
+          }
+          if (screen) {
+            paths[c] = check_relocation_path(ctx, finger, pose, q_now, contacts[fi], cand, &q, with_routes ? &routes : nullptr);
+            path_ok[c] = paths[c].ok ? 1 : 0;
+            retry[c] = !paths[c].ok && !with_routes;
+          }
+        }
+        if (path_ok[c] != 1) continue;
+        RelocationChoice choice;
+        choice.target = ctx.candidates[c];
+        choice.target.uv = paths[c].legs.back().end;  // unwrapped, in the last leg's chart
+        choice.target.chart = paths[c].legs.back().chart;
+        choice.path = paths[c];
+        choice.candidate = static_cast<int>(c);
+        // The caller compares the room with staying: report it exactly (rescore if it was capped).
+        const Lazy& l = lazy[c];
+        choice.room = (l.score.room < l.cap || l.cap >= full)
+                          ? l.score.room
+                          : score_candidate(ctx, finger, q_now, poses, ctx.candidates[c], full).room;
+        return choice;
       }
-      if (path_ok[c] < 0) {
-        path_ok[c] = 0;
-        const SurfaceSample& cand = ctx.candidates[c];
-        bool screen = true;
-        if (help >= 0) {
-          std::vector<SurfaceSample> rest;
-          for (int j = 0; j < ctx.fingers; ++j)
-            if (j != help) rest.push_back(j == finger ? cand : contacts[static_cast<std::size_t>(j)]);
-          screen = ctx.epsilon(rest, help_edges) >= ctx.request.min_epsilon;
-        }
-        if (screen) {
-          paths[c] = check_relocation_path(ctx, finger, pose, q_now, contacts[fi], cand, &q);
-          path_ok[c] = paths[c].ok ? 1 : 0;
-        }
-      }
-      if (path_ok[c] != 1) continue;
-      RelocationChoice choice;
-      choice.target = ctx.candidates[c];
-      choice.target.uv = paths[c].legs.back().end;  // unwrapped, in the last leg's chart
-      choice.target.chart = paths[c].legs.back().chart;
-      choice.path = paths[c];
-      choice.candidate = static_cast<int>(c);
-      // The caller compares the room with staying: report it exactly (rescore if it was capped).
-      const Lazy& l = lazy[c];
-      choice.room = (l.score.room < l.cap || l.cap >= full)
-                        ? l.score.room
-                        : score_candidate(ctx, finger, q_now, poses, ctx.candidates[c], full).room;
-      return choice;
     }
   }
   return std::nullopt;

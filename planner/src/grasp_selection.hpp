@@ -49,14 +49,18 @@ struct RelocationPath {
   std::vector<ChartLeg> legs;
 };
 
+/// Surface routes from one contact (grasp_selection.cpp), shared by the path checks of one relocation choice.
+struct RouteCache;
+
 /// Checks the relocation of finger from `from` to `to` at pose (object still), starting at q_start.
 /// With `others` (every finger's joints, the object still), the path also keeps clear of the
 /// other fingers (PlannerContext::clears_finger).
 /// The contacts' tangent balls (SurfaceSample::ball) certify the links near them on the lift
-/// and the descent.
+/// and the descent. With `routes` (surface-spread candidates), a staircase that the chord
+/// between the contacts cannot give goes along a route over the candidates (surface_routes.hpp).
 RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
                                      const SurfaceSample& from, const SurfaceSample& to,
-                                     const std::vector<JointVec>* others = nullptr);
+                                     const std::vector<JointVec>* others = nullptr, RouteCache* routes = nullptr);
 
 /// Step 1: initial contacts and joints. poses[0] is the initial pose, then the first motion.
 /// Explicit contacts that are unusable throw strata::Error; a search that finds no grasp whose

@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "initial_grasp.hpp"
@@ -259,6 +261,17 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
   std::vector<Checkpoint> checkpoints;
   std::optional<Checkpoint> restored;  // the checkpoint whose phase runs next
   int backtracks = 0;
+  // Relocating earlier (the keep-relocatable attempt only): the state before each of the last
+  // kEarlySteps local steps. A finger stuck where its contact has drifted to the edge of its
+  // workspace often cannot be relocated there (its lifted reach no longer joins the new contacts);
+  // a step or two earlier it can.
+  struct Before {
+    PlanBuilder::Snapshot builder;
+    Motion motion;
+  };
+  std::deque<Before> history;
+  std::set<std::pair<int, int>> early_tried;  // (step index, finger)
+  int early_moves = 0;
   Furthest stuck;  // in this attempt
   while (any_motion && remaining > 0) {
     const double f_try = std::min(f, remaining);
@@ -266,6 +279,10 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
     const std::vector<ObjectFlow> flows = detail::step_flows(step);
     const StepCheck chk = detail::check_step(ctx, b.pose(), flows, contacts, b.q);
     if (chk.ok) {
+      if (ctx.keep_relocatable) {
+        history.push_back({b.snapshot(), motion});
+        if (history.size() > detail::kEarlySteps) history.pop_front();
+      }
       // Step 5: the local step as flows about the palm axes (and along them), one at a time.
       for (std::size_t k = 0; k < flows.size(); ++k)
         b.add(flows[k].coordinate, flows[k].delta, everyone, step_index, -1, chk.q_after[k]);
@@ -308,6 +325,39 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
     stuck.offer(remaining, stuck_message(ctx, b, chk, remaining));
     work.furthest.offer(stuck.remaining, stuck.message);
     // Only the second attempt searches: the greedy first one is cheap and plans the paper's task.
+    // First: relocate the stuck finger a step or two earlier. Going back drops the segments
+    // after that state, so the planner goes on from there either way (if nothing moved, it
+    // replans the same steps, gets stuck again and, each (step, finger) tried once, backtracks).
+    if (ctx.keep_relocatable && !chk.failing.empty() && early_moves < detail::kMaxEarlyMoves) {
+      const int finger = chk.failing.front().second;
+      bool went_back = false, moved = false;
+      std::size_t kept = 0;  // segments kept from before the state it went back to
+      while (!history.empty() && !moved) {
+        Before before = std::move(history.back());
+        history.pop_back();
+        if (!early_tried.insert({before.motion.step_index, finger}).second) continue;
+        b.restore(before.builder);
+        motion = before.motion;
+        went_back = true;
+        kept = before.builder.segments;
+        StepCheck forced;
+        forced.ok = false;
+        forced.failing = {{0, finger}};
+        detail::RelocationPhase phase(ctx, plan, b, contacts, forced,
+                                      detail::lookahead(r, b.pose(), f_max, remaining, detail::kLookahead), step_index);
+        moved = phase.run();
+        min_eps = std::min(min_eps, phase.min_epsilon());
+        min_margin = std::min(min_margin, phase.min_margin());
+      }
+      if (went_back) {
+        // Checkpoints taken after that state belong to the motion it undid.
+        while (!checkpoints.empty() && checkpoints.back().builder.segments > kept) checkpoints.pop_back();
+        history.clear();
+        stalls = 0;
+        if (moved) ++early_moves, f = f_max;
+        continue;
+      }
+    }
     while (!checkpoints.empty() && checkpoints.back().retries >= detail::kMaxPhaseRetries) checkpoints.pop_back();
     if (!ctx.keep_relocatable || checkpoints.empty() || backtracks >= detail::kMaxBacktracks) throw GoalNotReachable(stuck.message);
     ++backtracks;
@@ -317,6 +367,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
     ++cp.retries;
     b.restore(cp.builder);
     motion = cp.motion;
+    history.clear();  // its states came after the checkpoint
     stalls = 0;
     restored = std::move(cp);
   }

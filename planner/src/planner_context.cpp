@@ -10,6 +10,7 @@
 #include "strata/geometry/error.hpp"
 #include "strata/planner/collision.hpp"
 #include "strata/planner/grasp_quality.hpp"
+#include "surface_routes.hpp"
 
 namespace strata::detail {
 namespace {
@@ -120,6 +121,13 @@ PlannerContext::PlannerContext(const Object& o, const Hand& h, const PlanRequest
       } catch (const Error&) {
       }
     }
+}
+
+PlannerContext::~PlannerContext() = default;
+
+const CandidateGraph& PlannerContext::candidate_graph() const {
+  std::call_once(graph_once_, [this] { graph_ = std::make_unique<CandidateGraph>(detail::candidate_graph(object, candidates)); });
+  return *graph_;
 }
 
 const ChartDomain& PlannerContext::chart_domain(int chart) const {

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -102,9 +103,12 @@ CandidateSource other_candidates(CandidateSource source);
 /// Deterministic. Requires a chart.
 std::vector<SurfaceSample> surface_spread_samples(const Object& object, int count);
 
+struct CandidateGraph;  // surface_routes.hpp
+
 class PlannerContext {
  public:
   PlannerContext(const Object& object, const Hand& hand, const PlanRequest& request, CandidateSource source);
+  ~PlannerContext();
 
   const Object& object;
   const Hand& hand;
@@ -141,6 +145,8 @@ class PlannerContext {
   GraspQualityOptions epsilon_options(int edges) const;
   /// Number of IK samples for a chart move of |delta|.
   int chart_samples(double delta) const;
+  /// The candidates' neighbour graph (surface_routes.hpp), built on first use (thread-safe).
+  const CandidateGraph& candidate_graph() const;
 
   // Collision model (docs/planner.md, "Collision checks").
   double diagonal = 1;             ///< the object's bounding-box diagonal
@@ -172,6 +178,8 @@ class PlannerContext {
   std::vector<ChartDomain> domains_;  ///< of every chart
   mutable std::mutex epsilon_mutex_;
   mutable std::map<std::vector<double>, double> epsilon_cache_;
+  mutable std::once_flag graph_once_;
+  mutable std::unique_ptr<CandidateGraph> graph_;
 };
 
 /// Motion budget (rad-equivalent spread, see sample_spread) a clearance check certifies ahead.

@@ -16,6 +16,10 @@ namespace strata::detail {
 /// checkpoint's phase runs again (each time with one more first choice banned).
 inline constexpr int kMaxBacktracks = 24;
 inline constexpr int kMaxPhaseRetries = 3;
+/// Relocating earlier (planner.cpp): how many local steps back a stuck finger may be relocated,
+/// and how many such moves one planning attempt may make.
+inline constexpr std::size_t kEarlySteps = 2;
+inline constexpr int kMaxEarlyMoves = 24;
 
 class RelocationPhase {
  public:

@@ -293,12 +293,13 @@ TEST(PlanAtlas, ExplicitInitialContactsOnAnAtlasAreRefused) {
   }
 }
 
-// `strata plan --chart auto` on a mesh whose atlas finds no plan: cactus's atlas gets stuck at
-// 56 deg of a 90 deg turn (PlanNotFound); run_plan then plans on its disk parameterisation, and
-// that plan holds every invariant and physical rule on the object it names.
+// `strata plan --chart auto` on a mesh whose atlas finds no plan: bull's atlas gets stuck at
+// 62 deg of a 90 deg turn (PlanNotFound; cactus's, used here before, plans since the planner
+// relocates earlier and routes staircases over the surface); run_plan then plans on its disk
+// parameterisation, and that plan holds every invariant and physical rule on the object it names.
 TEST(PlanJob, AtlasThatFindsNoPlanFallsBackToTheDiskParameterisation) {
   PlanJob job;
-  job.object = std::string(STRATA_MESH_DIR) + "/cactus.off";
+  job.object = std::string(STRATA_MESH_DIR) + "/bull.off";
   job.angle_deg = 90;
   job.dt = 0.002;
   job.time_limit = strata::test::test_time_limit();
