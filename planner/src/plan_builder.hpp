@@ -35,8 +35,11 @@ class PlanBuilder {
     double t = 0;
   };
   Snapshot snapshot() const { return {plan_.segments.size(), plan_.relocations.size(), x, charts, R, q, t}; }
-  /// Drops what was added after `s` and returns to its state.
+  /// Drops what was added after `s` and returns to its state. Only back in time: the segments
+  /// of a later state are gone (resizing up would add empty ones).
   void restore(const Snapshot& s) {
+    require(s.segments <= plan_.segments.size() && s.relocations <= plan_.relocations.size(),
+            "internal error: the planner restored a state later than its plan");
     plan_.segments.resize(s.segments);
     plan_.relocations.resize(s.relocations);
     x = s.x;
