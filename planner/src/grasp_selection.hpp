@@ -56,8 +56,9 @@ struct RouteCache;
 /// With `others` (every finger's joints, the object still), the path also keeps clear of the
 /// other fingers (PlannerContext::clears_finger).
 /// The contacts' tangent balls (SurfaceSample::ball) certify the links near them on the lift
-/// and the descent. With `routes` (surface-spread candidates), a staircase that the chord
-/// between the contacts cannot give goes along a route over the candidates (surface_routes.hpp).
+/// and the descent. With `routes` (surface-spread candidates) only one path is tried: the
+/// staircase along a route over the candidates (surface_routes.hpp); choose_relocation passes
+/// them in a second round, after no candidate's L-shaped or chord path worked.
 RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
                                      const SurfaceSample& from, const SurfaceSample& to,
                                      const std::vector<JointVec>* others = nullptr, RouteCache* routes = nullptr);
