@@ -1,6 +1,9 @@
 #pragma once
 // Disk maps for the atlas's charts (implemented in parameterize.cpp, next to the one-chart
 // disk parameterisation, whose CGAL set-up they share).
+#include <optional>
+#include <vector>
+
 #include "strata/geometry/mesh.hpp"
 #include "strata/geometry/mesh_chart.hpp"
 
@@ -10,5 +13,14 @@ namespace strata {
 /// scaled uniformly into [0, 1]^2. Not checked for bijectivity: constructing a MeshChart from it
 /// does that (once), and throws if the double-precision map folds.
 ChartAttempt conformal_disk_chart(const TriangleMesh& disk);
+
+namespace detail {
+/// MeshChart(corner_uv, domain, label), or none where that would throw, for callers that drop a
+/// refused chart without its reason (the atlas): the check of a refused chart stops at the first
+/// overlapping pair instead of counting them all. The same charts are accepted.
+struct ChartOrNone {
+  static std::optional<MeshChart> make(std::vector<std::array<Vec2, 3>> corner_uv, const ChartDomain& domain);
+};
+}  // namespace detail
 
 }  // namespace strata

@@ -45,14 +45,10 @@ struct Built {
   std::optional<MeshChart> chart;
 };
 
-std::optional<MeshChart> as_chart(ChartAttempt a, const std::string& label) {
+std::optional<MeshChart> as_chart(ChartAttempt a) {
   if (!a.ok) return std::nullopt;
   if (a.chart) return std::move(a.chart);  // already built and checked by the attempt
-  try {
-    return MeshChart(a.corner_uv, a.domain, label);
-  } catch (const Error&) {
-    return std::nullopt;
-  }
+  return detail::ChartOrNone::make(std::move(a.corner_uv), a.domain);  // the reason of a refusal is not kept
 }
 
 // Radii tried for a conformal map, as fractions of the chart radius: a smaller chart is flatter
@@ -63,16 +59,15 @@ constexpr double kConformalScales[] = {1.0, 0.6, 0.36};
 // angle distortion, free border) of the first of kConformalScales whose map is bijective in
 // double precision; else the fixed-border mean-value map of the full chart (bijective by
 // construction, more distorted near a jagged border).
-Built parameterise(const TriangleMesh& mesh, const detail::ChartGrowth& growth, detail::GrownChart first,
-                   const std::string& label) {
+Built parameterise(const TriangleMesh& mesh, const detail::ChartGrowth& growth, detail::GrownChart first) {
   for (double scale : kConformalScales) {
     detail::GrownChart g = scale == 1.0 ? first : growth.grow(first.seed, scale);
-    if (auto chart = as_chart(conformal_disk_chart(submesh(mesh, g.faces)), label))
+    if (auto chart = as_chart(conformal_disk_chart(submesh(mesh, g.faces))))
       return Built{std::move(g), std::move(chart)};
   }
   MeshReport disk;  // what growth guarantees: one manifold component without degenerate faces
   disk.components = 1;
-  auto chart = as_chart(parameterization_chart(submesh(mesh, first.faces), disk), label);
+  auto chart = as_chart(parameterization_chart(submesh(mesh, first.faces), disk));
   return Built{std::move(first), std::move(chart)};
 }
 
@@ -115,7 +110,7 @@ MeshAtlas::MeshAtlas(const TriangleMesh& mesh, const AtlasOptions& options, cons
     if (grown.empty()) break;
     std::vector<Built> built(grown.size());
     tbb::parallel_for(std::size_t{0}, grown.size(), [&](std::size_t i) {
-      built[i] = parameterise(mesh, growth, std::move(grown[i]), label + " chart " + std::to_string(m.charts.size() + i));
+      built[i] = parameterise(mesh, growth, std::move(grown[i]));
     });
     for (Built& b : built) {
       if (!b.chart) {

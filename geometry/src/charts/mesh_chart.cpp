@@ -4,10 +4,12 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include <atomic>
 #include <cmath>
 #include <mutex>
 #include <sstream>
 
+#include "charts/disk_maps.hpp"
 #include "internal/chart_cache.hpp"
 #include "mesh_chart_bvh.hpp"
 #include "strata/geometry/error.hpp"
@@ -60,6 +62,53 @@ bool interiors_overlap(const Tri& a, const Tri& b, double tol) {
     }
   }
   return true;
+}
+
+// What interiors_overlap computes from one triangle alone, once per triangle instead of once per
+// pair: its longest edge, its unit edge normals and its own extent along each. The same
+// expressions on the same doubles, so a pair's test gives the same answer bit for bit.
+struct SatAxes {
+  Vec2 normal[3];
+  double lo[3], hi[3];  // the triangle's own projections onto normal[e] from corner e
+  bool axis[3];         // false for a zero-length edge (no axis)
+  double longest = 0;   // longest_edge()
+
+  explicit SatAxes(const Tri& t) {
+    for (int e = 0; e < 3; ++e) {
+      const Vec2 d = t[(e + 1) % 3] - t[e];
+      const double len = d.norm();
+      axis[e] = len != 0;
+      normal[e] = axis[e] ? Vec2(-d.y() / len, d.x() / len) : Vec2::Zero();
+      lo[e] = std::numeric_limits<double>::infinity(), hi[e] = -lo[e];
+      for (const Vec2& p : t) {
+        const double s = normal[e].dot(p - t[e]);
+        lo[e] = std::min(lo[e], s);
+        hi[e] = std::max(hi[e], s);
+      }
+    }
+    longest = longest_edge(t);
+  }
+
+  // Whether `other` reaches past this triangle's extent by more than tol along every one of its axes.
+  bool overlaps_along_own_axes(const Tri& t, const Tri& other, double tol) const {
+    for (int e = 0; e < 3; ++e) {
+      if (!axis[e]) continue;
+      double omin = std::numeric_limits<double>::infinity(), omax = -omin;
+      for (const Vec2& p : other) {
+        const double s = normal[e].dot(p - t[e]);
+        omin = std::min(omin, s);
+        omax = std::max(omax, s);
+      }
+      if (std::min(hi[e], omax) - std::max(lo[e], omin) <= tol) return false;
+    }
+    return true;
+  }
+};
+
+// interiors_overlap(a, b, tol) from the triangles' precomputed axes (an overlap must show on all
+// six axes, so the order in which they are tried does not change the answer).
+bool interiors_overlap(const Tri& a, const SatAxes& sa, const Tri& b, const SatAxes& sb, double tol) {
+  return sa.overlaps_along_own_axes(a, b, tol) && sb.overlaps_along_own_axes(b, a, tol);
 }
 
 // Barycentric coordinates of p in t (no clamping).
@@ -161,19 +210,30 @@ void check_orientation(const std::vector<Tri>& uv, ChartCheck& out) {
 // Second pass: pairs of triangles whose interiors overlap (periodic charts: also across the seam),
 // found through the chart's BVH. Faces are checked in parallel (832k faces, 2 cores: 2.2 -> 1.4 s);
 // the counts are sums and the reported pair is the one with the smallest first face, as in a
-// sequential pass, however TBB splits the faces.
-void check_overlaps(const std::vector<Tri>& uv, const ChartDomain& domain, const detail::UvBvh& bvh, ChartCheck& out) {
+// sequential pass, however TBB splits the faces. Each triangle's axes are computed once (SatAxes),
+// not once per pair.
+// any_overlap: stop at the first overlapping pair found (by any thread); then only "some pair
+// overlaps" is known (overlapping_pairs is 1 and the example is whichever pair was found), which is
+// all a caller that discards a refused chart's reason needs. Whether some pair overlaps does not
+// depend on where the scan stops.
+void check_overlaps(const std::vector<Tri>& uv, const ChartDomain& domain, const detail::UvBvh& bvh, ChartCheck& out,
+                    bool any_overlap = false) {
   const double period = domain.v_max - domain.v_min;
   const detail::Box2 all = bvh.bounds();
   const double scale = std::max((all.hi - all.lo).maxCoeff(), 1e-300);
   std::vector<double> shifts{0.0};
   if (domain.v_periodic) shifts = {0.0, -period, period};
+  std::vector<SatAxes> axes;
+  axes.reserve(uv.size());
+  for (const Tri& t : uv) axes.emplace_back(t);
   struct Found {
     long long pairs = 0;
     int first = -1, second = -1;
   };
+  std::atomic<bool> stop{false};
   auto scan = [&](const tbb::blocked_range<std::size_t>& r, Found found) {
     for (std::size_t f = r.begin(); f != r.end(); ++f) {
+      if (any_overlap && stop.load(std::memory_order_relaxed)) break;
       for (double dv : shifts) {
         const Tri tf = shifted(uv[f], dv);
         detail::Box2 box;
@@ -182,10 +242,12 @@ void check_overlaps(const std::vector<Tri>& uv, const ChartDomain& domain, const
           // Each unshifted pair once (g > f); shifted copies against everything, itself included.
           if (dv == 0 && g <= static_cast<int>(f)) return;
           if (dv != 0 && g < static_cast<int>(f)) return;
-          const double tol = std::max(1e-9 * std::min(longest_edge(uv[f]), longest_edge(uv[g])), 1e-15 * scale);
-          if (interiors_overlap(tf, uv[g], tol)) {
+          const double tol = std::max(1e-9 * std::min(axes[f].longest, axes[g].longest), 1e-15 * scale);
+          // A shifted copy has axes of its own (the shift rounds); an unshifted one has them ready.
+          if (dv == 0 ? interiors_overlap(tf, axes[f], uv[g], axes[g], tol) : interiors_overlap(tf, uv[g], tol)) {
             ++found.pairs;
             if (found.first < 0) found.first = static_cast<int>(f), found.second = g;
+            if (any_overlap) stop.store(true, std::memory_order_relaxed);
           }
         });
       }
@@ -198,17 +260,19 @@ void check_overlaps(const std::vector<Tri>& uv, const ChartDomain& domain, const
     return j;
   };
   const Found found = tbb::parallel_reduce(tbb::blocked_range<std::size_t>(0, uv.size(), 256), Found{}, scan, join);
-  out.overlapping_pairs = static_cast<std::size_t>(found.pairs);
+  out.overlapping_pairs = any_overlap ? static_cast<std::size_t>(found.pairs > 0) : static_cast<std::size_t>(found.pairs);
   if (found.first >= 0 && out.first_bad_face < 0) out.first_bad_face = found.first, out.second_bad_face = found.second;
 }
 
 // Both passes; the BVH of the second is built into `bvh` (left empty when the first fails).
-ChartCheck run_check(const std::vector<Tri>& uv, const ChartDomain& domain, detail::UvBvh& bvh) {
+// any_overlap: see check_overlaps.
+ChartCheck run_check(const std::vector<Tri>& uv, const ChartDomain& domain, detail::UvBvh& bvh,
+                     bool any_overlap = false) {
   ChartCheck out;
   check_orientation(uv, out);
   if (!out.ok()) return out;  // overlaps are meaningless once triangles are flipped
   bvh.build(uv);
-  check_overlaps(uv, domain, bvh, out);
+  check_overlaps(uv, domain, bvh, out, any_overlap);
   return out;
 }
 
@@ -254,8 +318,13 @@ MeshChart::MeshChart(std::unique_ptr<Impl> checked) : impl_(std::move(checked)) 
 
 std::optional<MeshChart> MeshChart::if_bijective(std::vector<Tri> corner_uv, const ChartDomain& domain,
                                                  ChartCheck& found) {
+  return if_bijective(std::move(corner_uv), domain, found, false);
+}
+
+std::optional<MeshChart> MeshChart::if_bijective(std::vector<Tri> corner_uv, const ChartDomain& domain,
+                                                 ChartCheck& found, bool any_overlap) {
   auto impl = std::make_unique<Impl>();
-  found = run_check(corner_uv, domain, impl->bvh);  // the BVH locate() uses afterwards
+  found = run_check(corner_uv, domain, impl->bvh, any_overlap);  // the BVH locate() uses afterwards
   if (!found.ok()) return std::nullopt;
   impl->bvh_built = true;
   impl->keep(std::move(corner_uv), domain);
@@ -268,6 +337,14 @@ MeshChart detail::CheckedChart::make(std::vector<Tri> corner_uv, const ChartDoma
   auto impl = std::make_unique<MeshChart::Impl>();
   impl->keep(std::move(corner_uv), domain);
   return MeshChart(std::move(impl));
+}
+
+// The MeshChart constructor's chart, or none where it would throw; a refused chart's check stops at
+// the first overlapping pair, because nobody reads why it was refused.
+std::optional<MeshChart> detail::ChartOrNone::make(std::vector<Tri> corner_uv, const ChartDomain& domain) {
+  if (corner_uv.empty() || !(domain.u_max > domain.u_min && domain.v_max > domain.v_min)) return std::nullopt;
+  ChartCheck unread;
+  return MeshChart::if_bijective(std::move(corner_uv), domain, unread, true);
 }
 
 MeshChart::MeshChart(std::vector<Tri> corner_uv, const ChartDomain& domain, const std::string& label) {

@@ -17,6 +17,7 @@ namespace strata {
 class MeshAtlas;
 namespace detail {
 struct CheckedChart;  // geometry/src/charts/mesh_chart.cpp
+struct ChartOrNone;   // geometry/src/charts/disk_maps.hpp
 }
 
 /// Where a mesh's (u, v) chart comes from. automatic: texture, else radial, else parameterization,
@@ -92,7 +93,12 @@ class MeshChart {
   struct Impl;
   // Builds a chart from corners that this build of strata checked before (the chart cache).
   friend struct detail::CheckedChart;
+  friend struct detail::ChartOrNone;
   explicit MeshChart(std::unique_ptr<Impl> checked);
+  // any_overlap: the overlap pass stops at the first overlapping pair (found then says only that
+  // some pair overlaps).
+  static std::optional<MeshChart> if_bijective(std::vector<std::array<Vec2, 3>> corner_uv, const ChartDomain& domain,
+                                               ChartCheck& found, bool any_overlap);
   std::unique_ptr<Impl> impl_;
 };
 
