@@ -262,14 +262,14 @@ bool ChartGrowth::degenerate(int face) const { return impl_->tables.degenerate(f
 
 GrownChart ChartGrowth::grow(int seed, double scale) const { return impl_->growers.local().grow(seed, scale); }
 
-std::vector<GrownChart> ChartGrowth::cover(const std::vector<char>& todo) const {
+std::size_t ChartGrowth::cover(const std::vector<char>& todo, const std::function<void(GrownChart)>& take) const {
   const MeshTables& tables = impl_->tables;
   SeedDistance from_seeds(tables);
   const int n = static_cast<int>(impl_->mesh.faces.size());
   std::vector<char> covered(n, 0);
   for (int f = 0; f < n; ++f) covered[f] = !todo[f] || tables.degenerate(f);
   const double core_radius = impl_->options.core_fraction * impl_->options.radius * tables.diagonal;
-  std::vector<GrownChart> charts;
+  std::size_t charts = 0;
   // Farthest-point seeding: the next seed is the uncovered face farthest from every seed so far
   // (a face of a component not reached yet counts as infinitely far; ties: the lowest index), so
   // that cores tile the surface instead of piling up next to each other.
@@ -279,7 +279,8 @@ std::vector<GrownChart> ChartGrowth::cover(const std::vector<char>& todo) const 
     covered[seed] = 1;
     for (std::size_t i = 0; i < chart.faces.size(); ++i)
       if (chart.distance[i] <= core_radius) covered[chart.faces[i]] = 1;
-    charts.push_back(std::move(chart));
+    take(std::move(chart));
+    ++charts;
     from_seeds.add_seed(seed);
     seed = -1;
     double farthest = -1;

@@ -2,6 +2,8 @@
 // Growing an atlas's charts on a mesh (docs/mesh-charts.md, "Atlas"): which faces each chart
 // holds, before any (u, v) is computed.
 #include <array>
+#include <cstddef>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -31,7 +33,9 @@ class ChartGrowth {
   ~ChartGrowth();
   /// Grows charts until every non-degenerate face f with todo[f] lies within some chart's core
   /// radius or is a chart's seed. Deterministic: farthest-point seeding from the first such face.
-  std::vector<GrownChart> cover(const std::vector<char>& todo) const;
+  /// Hands each chart to `take` as soon as it is grown (in seeding order, on the calling thread),
+  /// so that the caller can map it while the next seed is found; returns how many there were.
+  std::size_t cover(const std::vector<char>& todo, const std::function<void(GrownChart)>& take) const;
   /// The chart from `seed` with its radii scaled by `scale` (thread-safe).
   GrownChart grow(int seed, double scale) const;
   /// Zero-area face: in no chart.

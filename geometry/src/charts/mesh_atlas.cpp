@@ -3,11 +3,12 @@
 #include "strata/geometry/mesh_atlas.hpp"
 #include "strata/geometry/object.hpp"
 
-#include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <deque>
 #include <limits>
 #include <optional>
 #include <unordered_map>
@@ -106,12 +107,17 @@ MeshAtlas::MeshAtlas(const TriangleMesh& mesh, const AtlasOptions& options, cons
   m.home.assign(nf, -1);
   std::vector<char> todo(nf, 1);
   for (int round = 0; round < kCoverRounds; ++round) {
-    std::vector<detail::GrownChart> grown = growth.cover(todo);
-    if (grown.empty()) break;
-    std::vector<Built> built(grown.size());
-    tbb::parallel_for(std::size_t{0}, grown.size(), [&](std::size_t i) {
-      built[i] = parameterise(mesh, growth, std::move(grown[i]));
+    // Each chart is mapped on another thread while the next seed is found and its chart grown
+    // (seeding is sequential); the charts are then taken in seeding order, as they were grown.
+    std::deque<Built> built;  // grows at the back without moving the slots the tasks fill
+    tbb::task_group mapping;
+    const std::size_t grown = growth.cover(todo, [&](detail::GrownChart g) {
+      Built& slot = built.emplace_back();
+      slot.grown = std::move(g);  // parameterise takes it from there
+      mapping.run([&mesh, &growth, &slot] { slot = parameterise(mesh, growth, std::move(slot.grown)); });
     });
+    mapping.wait();
+    if (grown == 0) break;
     for (Built& b : built) {
       if (!b.chart) {
         ++m.stats.failed_charts;
