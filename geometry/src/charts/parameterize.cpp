@@ -41,6 +41,49 @@ using SeamMesh = CGAL::Seam_mesh<SM, SeamEdgeMap, SeamVertexMap>;
 using Seam_hd = boost::graph_traits<SeamMesh>::halfedge_descriptor;
 namespace SMP = CGAL::Surface_mesh_parameterization;
 
+}  // namespace
+}  // namespace strata
+
+// CGAL 5.5's LSCM, fixed-border and two-vertex parameterizers each start by collecting the
+// border's connected component with PMP::connected_component, which marks the faces it has
+// seen in a std::set (a node allocation and a tree search per face: ~9% of an atlas build, three
+// calls per chart). This is the same depth-first traversal, face for face in the same order (so
+// the vertex set the parameterizers fill, and everything computed from it, is the same), with
+// the faces marked in a vector. Specialised for exactly the Seam_mesh and output iterator of
+// this file's parameterizers; any other use gets CGAL's.
+namespace CGAL::Polygon_mesh_processing {
+using StrataComponentFiller = boost::iterators::function_output_iterator<
+    CGAL::Surface_mesh_parameterization::internal::Containers_filler<strata::SeamMesh>>;
+
+template <>
+StrataComponentFiller connected_component<strata::SeamMesh, StrataComponentFiller, parameters::Default_named_parameters>(
+    boost::graph_traits<strata::SeamMesh>::face_descriptor seed_face, const strata::SeamMesh& pmesh,
+    StrataComponentFiller out, const parameters::Default_named_parameters&) {
+  using face_descriptor = boost::graph_traits<strata::SeamMesh>::face_descriptor;
+  using halfedge_descriptor = boost::graph_traits<strata::SeamMesh>::halfedge_descriptor;
+  std::vector<char> already_processed(pmesh.mesh().num_faces(), 0);
+  std::vector<face_descriptor> stack;
+  stack.push_back(seed_face);
+  while (!stack.empty()) {
+    seed_face = stack.back();
+    stack.pop_back();
+    char& seen = already_processed[static_cast<std::size_t>(seed_face)];
+    if (seen) continue;
+    seen = 1;
+    *out++ = seed_face;
+    for (halfedge_descriptor hd : halfedges_around_face(halfedge(seed_face, pmesh), pmesh)) {
+      // No edge is constrained (CGAL's default No_constraint map).
+      const face_descriptor neighbor = face(opposite(hd, pmesh), pmesh);
+      if (neighbor != boost::graph_traits<strata::SeamMesh>::null_face()) stack.push_back(neighbor);
+    }
+  }
+  return out;
+}
+}  // namespace CGAL::Polygon_mesh_processing
+
+namespace strata {
+namespace {
+
 // A direct sparse solver: the default iterative one (BiCGSTAB) leaves residuals that flip
 // the tiny triangles of protrusions.
 using SparseLU = Eigen::SparseLU<CGAL::Eigen_sparse_matrix<double>::EigenType, Eigen::COLAMDOrdering<int>>;
