@@ -231,16 +231,21 @@ void check_overlaps(const std::vector<Tri>& uv, const ChartDomain& domain, const
     int first = -1, second = -1;
   };
   std::atomic<bool> stop{false};
+  // Looking for any overlap in a chart without seam, the faces are scanned from the last, each
+  // against the faces before it (still each pair once): a chart's faces come in order of growth
+  // from its seed, and the overlaps of a refused map are mostly between faces near its border.
+  const bool backwards = any_overlap && shifts.size() == 1;
   auto scan = [&](const tbb::blocked_range<std::size_t>& r, Found found) {
-    for (std::size_t f = r.begin(); f != r.end(); ++f) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i) {
       if (any_overlap && stop.load(std::memory_order_relaxed)) break;
+      const std::size_t f = backwards ? uv.size() - 1 - i : i;
       for (double dv : shifts) {
         const Tri tf = shifted(uv[f], dv);
         detail::Box2 box;
         for (const Vec2& p : tf) box.add(p);
         bvh.for_each_overlapping(box, [&](int g) {
-          // Each unshifted pair once (g > f); shifted copies against everything, itself included.
-          if (dv == 0 && g <= static_cast<int>(f)) return;
+          // Each unshifted pair once (g > f, backwards g < f); shifted copies against everything, itself included.
+          if (dv == 0 && (backwards ? g >= static_cast<int>(f) : g <= static_cast<int>(f))) return;
           if (dv != 0 && g < static_cast<int>(f)) return;
           const double tol = std::max(1e-9 * std::min(axes[f].longest, axes[g].longest), 1e-15 * scale);
           // A shifted copy has axes of its own (the shift rounds); an unshifted one has them ready.
