@@ -11,7 +11,6 @@
 #include <deque>
 #include <limits>
 #include <optional>
-#include <unordered_map>
 
 #include "atlas_grow.hpp"
 #include "disk_maps.hpp"
@@ -22,18 +21,32 @@ namespace strata {
 
 namespace {
 
-// The chart's faces as a mesh of their own (vertices renumbered in order of first use).
+// The chart's faces as a mesh of their own (vertices renumbered in order of first use). The
+// global -> local vertex numbers are kept in a per-thread array over the mesh's vertices (reset
+// through the chart's own vertices afterwards) rather than a hash map.
 TriangleMesh submesh(const TriangleMesh& mesh, const std::vector<int>& faces) {
+  thread_local std::vector<int> local;
+  if (local.size() < mesh.vertices.size()) local.assign(mesh.vertices.size(), -1);
   TriangleMesh out;
-  std::unordered_map<int, int> local;
-  local.reserve(2 * faces.size());
   out.faces.reserve(faces.size());
+  std::vector<int> global;  // local -> global vertex
+  struct Reset {            // leaves `local` all -1 however this returns (a throw included)
+    std::vector<int>& local;
+    const std::vector<int>& global;
+    ~Reset() {
+      for (int v : global) local[v] = -1;
+    }
+  } reset{local, global};
   for (int f : faces) {
     std::array<int, 3> t{};
     for (int k = 0; k < 3; ++k) {
-      const auto [it, fresh] = local.emplace(mesh.faces[f][k], static_cast<int>(out.vertices.size()));
-      if (fresh) out.vertices.push_back(mesh.vertices[mesh.faces[f][k]]);
-      t[k] = it->second;
+      const int v = mesh.faces[f][k];
+      if (local[v] < 0) {
+        local[v] = static_cast<int>(global.size());
+        global.push_back(v);
+        out.vertices.push_back(mesh.vertices[v]);
+      }
+      t[k] = local[v];
     }
     out.faces.push_back(t);
   }
