@@ -8,6 +8,7 @@
 #include "strata/geometry/mesh_chart.hpp"
 #include "strata/geometry/tessellate.hpp"
 #include "test_mesh_chart_support.hpp"
+#include "../../geometry/src/charts/disk_maps.hpp"  // detail::ChartOrNone (the atlas's check)
 
 namespace strata {
 namespace {
@@ -160,6 +161,44 @@ TEST(MeshChart, OverlapCheckIsTheSameOnOneThreadAndOnAll) {
   EXPECT_EQ(all.first_bad_face, one.first_bad_face);
   EXPECT_EQ(all.second_bad_face, one.second_bad_face);
   EXPECT_EQ(all.summary(), one.summary());
+}
+
+// The atlas's check (detail::ChartOrNone) stops at the first overlapping pair it finds, scanning
+// from the last face; it must accept and refuse exactly what the constructor does.
+TEST(MeshChart, AtlasCheckAcceptsAndRefusesWhatTheConstructorDoes) {
+  TriangleMesh mesh = tessellate(Egg(), 24, 48);
+  ChartDomain domain = *mesh.uv_domain;
+  domain.v_periodic = false;  // the backwards scan is for charts without seam, like the atlas's
+  auto same = [&](const std::vector<Tri>& uv, int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    bool constructed = true;
+    try {
+      MeshChart(uv, domain, "x");
+    } catch (const Error&) {
+      constructed = false;
+    }
+    const std::optional<MeshChart> quick = detail::ChartOrNone::make(uv, domain);
+    EXPECT_EQ(quick.has_value(), constructed) << threads << " threads";
+    if (quick) EXPECT_EQ(quick->corner_uv(), uv);
+    return constructed;
+  };
+  ASSERT_TRUE(MeshChart::check(mesh.corner_uv, domain).ok());
+  EXPECT_TRUE(same(mesh.corner_uv, 1));
+  EXPECT_TRUE(same(mesh.corner_uv, 4));
+  // One overlap near the start, one near the end, one of each; and a flipped face.
+  const Vec2 nudge(1e-3, 2e-3);
+  for (const auto& moved : std::vector<std::vector<std::pair<int, int>>>{{{3, 600}}, {{2200, 900}}, {{150, 1800}, {1500, 2000}}}) {
+    std::vector<Tri> uv = mesh.corner_uv;
+    for (const auto& [f, g] : moved)
+      for (int k = 0; k < 3; ++k) uv[f][k] = uv[g][k] + nudge;
+    ASSERT_GE(MeshChart::check(uv, domain).overlapping_pairs, 1u);
+    EXPECT_FALSE(same(uv, 1));
+    EXPECT_FALSE(same(uv, 4));
+  }
+  std::vector<Tri> flipped = mesh.corner_uv;
+  std::swap(flipped[700][1], flipped[700][2]);
+  EXPECT_FALSE(same(flipped, 4));
+  EXPECT_FALSE(detail::ChartOrNone::make({}, domain).has_value());  // the constructor refuses no faces
 }
 
 TEST(MeshChart, MeshWithoutTextureCoordinatesHasNoChartToBuild) {
