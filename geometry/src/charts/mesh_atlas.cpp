@@ -3,14 +3,14 @@
 #include "strata/geometry/mesh_atlas.hpp"
 #include "strata/geometry/object.hpp"
 
-#include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <deque>
 #include <limits>
 #include <optional>
-#include <unordered_map>
 
 #include "atlas_grow.hpp"
 #include "disk_maps.hpp"
@@ -21,18 +21,32 @@ namespace strata {
 
 namespace {
 
-// The chart's faces as a mesh of their own (vertices renumbered in order of first use).
+// The chart's faces as a mesh of their own (vertices renumbered in order of first use). The
+// global -> local vertex numbers are kept in a per-thread array over the mesh's vertices (reset
+// through the chart's own vertices afterwards) rather than a hash map.
 TriangleMesh submesh(const TriangleMesh& mesh, const std::vector<int>& faces) {
+  thread_local std::vector<int> local;
+  if (local.size() < mesh.vertices.size()) local.assign(mesh.vertices.size(), -1);
   TriangleMesh out;
-  std::unordered_map<int, int> local;
-  local.reserve(2 * faces.size());
   out.faces.reserve(faces.size());
+  std::vector<int> global;  // local -> global vertex
+  struct Reset {            // leaves `local` all -1 however this returns (a throw included)
+    std::vector<int>& local;
+    const std::vector<int>& global;
+    ~Reset() {
+      for (int v : global) local[v] = -1;
+    }
+  } reset{local, global};
   for (int f : faces) {
     std::array<int, 3> t{};
     for (int k = 0; k < 3; ++k) {
-      const auto [it, fresh] = local.emplace(mesh.faces[f][k], static_cast<int>(out.vertices.size()));
-      if (fresh) out.vertices.push_back(mesh.vertices[mesh.faces[f][k]]);
-      t[k] = it->second;
+      const int v = mesh.faces[f][k];
+      if (local[v] < 0) {
+        local[v] = static_cast<int>(global.size());
+        global.push_back(v);
+        out.vertices.push_back(mesh.vertices[v]);
+      }
+      t[k] = local[v];
     }
     out.faces.push_back(t);
   }
@@ -45,14 +59,10 @@ struct Built {
   std::optional<MeshChart> chart;
 };
 
-std::optional<MeshChart> as_chart(ChartAttempt a, const std::string& label) {
+std::optional<MeshChart> as_chart(ChartAttempt a) {
   if (!a.ok) return std::nullopt;
   if (a.chart) return std::move(a.chart);  // already built and checked by the attempt
-  try {
-    return MeshChart(a.corner_uv, a.domain, label);
-  } catch (const Error&) {
-    return std::nullopt;
-  }
+  return detail::ChartOrNone::make(std::move(a.corner_uv), a.domain);  // the reason of a refusal is not kept
 }
 
 // Radii tried for a conformal map, as fractions of the chart radius: a smaller chart is flatter
@@ -63,16 +73,15 @@ constexpr double kConformalScales[] = {1.0, 0.6, 0.36};
 // angle distortion, free border) of the first of kConformalScales whose map is bijective in
 // double precision; else the fixed-border mean-value map of the full chart (bijective by
 // construction, more distorted near a jagged border).
-Built parameterise(const TriangleMesh& mesh, const detail::ChartGrowth& growth, detail::GrownChart first,
-                   const std::string& label) {
+Built parameterise(const TriangleMesh& mesh, const detail::ChartGrowth& growth, detail::GrownChart first) {
   for (double scale : kConformalScales) {
     detail::GrownChart g = scale == 1.0 ? first : growth.grow(first.seed, scale);
-    if (auto chart = as_chart(conformal_disk_chart(submesh(mesh, g.faces)), label))
+    if (auto chart = as_chart(conformal_disk_chart(submesh(mesh, g.faces))))
       return Built{std::move(g), std::move(chart)};
   }
   MeshReport disk;  // what growth guarantees: one manifold component without degenerate faces
   disk.components = 1;
-  auto chart = as_chart(parameterization_chart(submesh(mesh, first.faces), disk), label);
+  auto chart = as_chart(parameterization_chart(submesh(mesh, first.faces), disk));
   return Built{std::move(first), std::move(chart)};
 }
 
@@ -111,12 +120,17 @@ MeshAtlas::MeshAtlas(const TriangleMesh& mesh, const AtlasOptions& options, cons
   m.home.assign(nf, -1);
   std::vector<char> todo(nf, 1);
   for (int round = 0; round < kCoverRounds; ++round) {
-    std::vector<detail::GrownChart> grown = growth.cover(todo);
-    if (grown.empty()) break;
-    std::vector<Built> built(grown.size());
-    tbb::parallel_for(std::size_t{0}, grown.size(), [&](std::size_t i) {
-      built[i] = parameterise(mesh, growth, std::move(grown[i]), label + " chart " + std::to_string(m.charts.size() + i));
+    // Each chart is mapped on another thread while the next seed is found and its chart grown
+    // (seeding is sequential); the charts are then taken in seeding order, as they were grown.
+    std::deque<Built> built;  // grows at the back without moving the slots the tasks fill
+    tbb::task_group mapping;
+    const std::size_t grown = growth.cover(todo, [&](detail::GrownChart g) {
+      Built& slot = built.emplace_back();
+      slot.grown = std::move(g);  // parameterise takes it from there
+      mapping.run([&mesh, &growth, &slot] { slot = parameterise(mesh, growth, std::move(slot.grown)); });
     });
+    mapping.wait();
+    if (grown == 0) break;
     for (Built& b : built) {
       if (!b.chart) {
         ++m.stats.failed_charts;
