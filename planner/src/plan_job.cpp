@@ -111,8 +111,8 @@ PlanSetup prepare_plan(const PlanJob& job) {
   // why it has none and what the user can supply instead.
   if (const auto* mesh = dynamic_cast<const MeshObject*>(setup.object.get())) {
     if (!mesh->has_chart()) throw Error(mesh->no_chart_reason() + " (the planner moves fingers in chart coordinates)");
-    // Some meshes plan on their disk parameterisation and not on their atlas (bear, bull, cactus
-    // at 90 deg: docs/planner.md, "Atlases"), so "auto" keeps it as a second try.
+    // Some meshes plan on their disk parameterisation and not on their atlas (bull at 90 deg:
+    // docs/planner.md, "Atlases"), so "auto" keeps it as a second try.
     if (mesh->atlas() && job.chart == "auto")
       setup.fallback_object = [path = std::filesystem::absolute(job.object).string(), cache = job.chart_cache, fit] {
         std::unique_ptr<Object> object = make_object(path, "parameterization", cache);

@@ -39,34 +39,8 @@ Tri shifted(const Tri& t, double dv) {
   return s;
 }
 
-// Separating-axis test: interiors overlap by more than tol along every edge normal.
-bool interiors_overlap(const Tri& a, const Tri& b, double tol) {
-  for (const Tri* t : {&a, &b}) {
-    for (int e = 0; e < 3; ++e) {
-      const Vec2 d = (*t)[(e + 1) % 3] - (*t)[e];
-      const double len = d.norm();
-      if (len == 0) continue;
-      const Vec2 n(-d.y() / len, d.x() / len);
-      double amin = std::numeric_limits<double>::infinity(), amax = -amin, bmin = amin, bmax = -amin;
-      for (const Vec2& p : a) {
-        const double s = n.dot(p - (*t)[e]);
-        amin = std::min(amin, s);
-        amax = std::max(amax, s);
-      }
-      for (const Vec2& p : b) {
-        const double s = n.dot(p - (*t)[e]);
-        bmin = std::min(bmin, s);
-        bmax = std::max(bmax, s);
-      }
-      if (std::min(amax, bmax) - std::max(amin, bmin) <= tol) return false;
-    }
-  }
-  return true;
-}
-
-// What interiors_overlap computes from one triangle alone, once per triangle instead of once per
-// pair: its longest edge, its unit edge normals and its own extent along each. The same
-// expressions on the same doubles, so a pair's test gives the same answer bit for bit.
+// What the separating-axis test needs from one triangle alone, computed once per triangle
+// instead of once per pair: its longest edge, its unit edge normals and its own extent along each.
 struct SatAxes {
   Vec2 normal[3];
   double lo[3], hi[3];  // the triangle's own projections onto normal[e] from corner e
@@ -105,8 +79,8 @@ struct SatAxes {
   }
 };
 
-// interiors_overlap(a, b, tol) from the triangles' precomputed axes (an overlap must show on all
-// six axes, so the order in which they are tried does not change the answer).
+// Separating-axis test: the interiors of a and b (with their axes sa, sb) overlap by more than tol
+// along every edge normal of both.
 bool interiors_overlap(const Tri& a, const SatAxes& sa, const Tri& b, const SatAxes& sb, double tol) {
   return sa.overlaps_along_own_axes(a, b, tol) && sb.overlaps_along_own_axes(b, a, tol);
 }
@@ -249,7 +223,9 @@ void check_overlaps(const std::vector<Tri>& uv, const ChartDomain& domain, const
           if (dv != 0 && g < static_cast<int>(f)) return;
           const double tol = std::max(1e-9 * std::min(axes[f].longest, axes[g].longest), 1e-15 * scale);
           // A shifted copy has axes of its own (the shift rounds); an unshifted one has them ready.
-          if (dv == 0 ? interiors_overlap(tf, axes[f], uv[g], axes[g], tol) : interiors_overlap(tf, uv[g], tol)) {
+          const bool overlap = dv == 0 ? interiors_overlap(tf, axes[f], uv[g], axes[g], tol)
+                                       : interiors_overlap(tf, SatAxes(tf), uv[g], axes[g], tol);
+          if (overlap) {
             ++found.pairs;
             if (found.first < 0) found.first = static_cast<int>(f), found.second = g;
             if (any_overlap) stop.store(true, std::memory_order_relaxed);
