@@ -45,6 +45,11 @@ std::vector<Case> cases() {
   sph.axis = Vec3(1, -1, 0);
   sph.angle = std::numbers::pi;
   c.push_back({"sphere", "sphere", sph});
+  PlanRequest y720;  // two full turns with a translation (issue 11, "Reach")
+  y720.axis = Vec3(0, 1, 0);
+  y720.angle = 4 * std::numbers::pi;
+  y720.translation = Vec3(0, 0.2, 0);
+  c.push_back({"y720-translate", "egg", y720});
   return c;
 }
 

@@ -45,6 +45,19 @@ std::vector<Case> cases() {
   pea.axis = Vec3(0, 0, 1);
   pea.angle = std::numbers::pi / 2;
   c.push_back({"peanut", "peanut", pea, 3});
+  // Angles up to 720 degrees, other axes, a translation with them (issue 11, "Reach").
+  PlanRequest z720;
+  z720.axis = Vec3(0, 0, 1);
+  z720.angle = 4 * std::numbers::pi;
+  c.push_back({"z720", "egg", z720, 10});
+  PlanRequest y720;
+  y720.axis = Vec3(0, 1, 0);
+  y720.angle = 4 * std::numbers::pi;
+  y720.translation = Vec3(0, 0.2, 0);
+  c.push_back({"y720_translate", "egg", y720, 10});
+  PlanRequest sph720;
+  sph720.angle = 4 * std::numbers::pi;  // about [1 1 1]
+  c.push_back({"sphere720", "sphere", sph720, 10});
   return c;
 }
 
