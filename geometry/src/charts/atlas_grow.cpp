@@ -260,6 +260,13 @@ ChartGrowth::~ChartGrowth() = default;
 
 bool ChartGrowth::degenerate(int face) const { return impl_->tables.degenerate(face); }
 
+const std::vector<std::array<int, 3>>& ChartGrowth::neighbours() const { return impl_->tables.neighbours; }
+
+std::pair<const int*, const int*> ChartGrowth::faces_around(int v) const {
+  const MeshTables& t = impl_->tables;
+  return {t.ring.data() + t.ring_start[v], t.ring.data() + t.ring_start[v + 1]};
+}
+
 GrownChart ChartGrowth::grow(int seed, double scale) const { return impl_->growers.local().grow(seed, scale); }
 
 std::size_t ChartGrowth::cover(const std::vector<char>& todo, const std::function<void(GrownChart)>& take) const {

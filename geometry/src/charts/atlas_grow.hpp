@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <functional>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "strata/geometry/mesh.hpp"
@@ -40,6 +41,10 @@ class ChartGrowth {
   GrownChart grow(int seed, double scale) const;
   /// Zero-area face: in no chart.
   bool degenerate(int face) const;
+  /// manifold_neighbours of the mesh (computed once).
+  const std::vector<std::array<int, 3>>& neighbours() const;
+  /// The faces around vertex v, ascending: [first, last).
+  std::pair<const int*, const int*> faces_around(int v) const;
 
  private:
   struct Impl;

@@ -12,6 +12,7 @@
 #include <limits>
 #include <optional>
 
+#include "atlas_close.hpp"
 #include "atlas_grow.hpp"
 #include "disk_maps.hpp"
 #include "strata/geometry/error.hpp"
@@ -154,6 +155,12 @@ MeshAtlas::MeshAtlas(const TriangleMesh& mesh, const AtlasOptions& options, cons
     }
     if (!left) break;
   }
+  // Growth leaves some interior edges with their two faces in no common chart (both charts'
+  // borders run along them); charts are extended across them, or small ones added, so that the
+  // atlas is an open cover across every edge. Homes stay: the new memberships are no core.
+  const detail::CoverRepairs repairs = detail::close_cover(mesh, growth, {m.charts, m.faces, per_face});
+  m.stats.cover_faces_added = repairs.faces_added;
+  m.stats.cover_charts_added = repairs.charts_added;
   m.member_start.assign(nf + 1, 0);
   for (std::size_t f = 0; f < nf; ++f) {
     m.member_start[f + 1] = m.member_start[f] + static_cast<int>(per_face[f].size());

@@ -34,6 +34,8 @@ struct AtlasStats {
   std::size_t degenerate_faces = 0; ///< of those: zero-area faces, never in a chart
   std::size_t failed_charts = 0;    ///< grown charts whose parameterisation failed the bijectivity check
   double mean_charts_per_face = 0;  ///< overlap: 1 = a partition
+  std::size_t cover_faces_added = 0;  ///< faces added to grown charts so that every interior edge lies in one
+  std::size_t cover_charts_added = 0; ///< small charts added around edges no grown chart could take
 };
 
 class MeshAtlas {
