@@ -102,7 +102,8 @@ TEST_P(AtlasOpenCover, EveryInteriorEdgeLiesInsideSomeChart) {
   const CoverCounts c = count_cover(mesh, atlas);
   std::cout << GetParam() << ": " << atlas.size() << " charts, " << atlas.stats().mean_charts_per_face
             << " charts per face (" << atlas.stats().cover_faces_added << " faces added across edges, "
-            << atlas.stats().cover_charts_added << " charts added), built in " << seconds << " s; " << c.separated << " of " << c.interior_edges
+            << atlas.stats().cover_charts_added << " charts added, " << atlas.stats().cover_fans_closed
+            << " fans closed), built in " << seconds << " s; " << c.separated << " of " << c.interior_edges
             << " interior edges in no common chart, " << c.torn << " torn; " << c.split_fans << " of "
             << c.inner_vertices << " inner vertex fans in no single chart\n";
   EXPECT_EQ(c.separated, 0);

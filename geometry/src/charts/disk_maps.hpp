@@ -21,6 +21,12 @@ namespace detail {
 struct ChartOrNone {
   static std::optional<MeshChart> make(std::vector<std::array<Vec2, 3>> corner_uv, const ChartDomain& domain);
 };
+
+/// Whether some uv triangle from index `first` on overlaps another of `uv`: MeshChart::check's
+/// separating-axis test and tolerances (not periodic), by a linear scan, without the pairs among
+/// the first `first` (those of a chart that passed the check). What the atlas needs to try one
+/// more face on a large chart without checking it all again.
+bool overlaps_from(const std::vector<std::array<Vec2, 3>>& uv, std::size_t first);
 }  // namespace detail
 
 }  // namespace strata

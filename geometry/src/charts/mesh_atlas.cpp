@@ -161,6 +161,7 @@ MeshAtlas::MeshAtlas(const TriangleMesh& mesh, const AtlasOptions& options, cons
   const detail::CoverRepairs repairs = detail::close_cover(mesh, growth, {m.charts, m.faces, per_face});
   m.stats.cover_faces_added = repairs.faces_added;
   m.stats.cover_charts_added = repairs.charts_added;
+  m.stats.cover_fans_closed = repairs.fans_closed;
   m.member_start.assign(nf + 1, 0);
   for (std::size_t f = 0; f < nf; ++f) {
     m.member_start[f + 1] = m.member_start[f] + static_cast<int>(per_face[f].size());

@@ -328,6 +328,32 @@ std::optional<MeshChart> detail::ChartOrNone::make(std::vector<Tri> corner_uv, c
   return MeshChart::if_bijective(std::move(corner_uv), domain, unread, true);
 }
 
+bool detail::overlaps_from(const std::vector<Tri>& uv, std::size_t first) {
+  detail::Box2 all;  // the scale check_overlaps takes from its BVH's bounds
+  for (const Tri& t : uv)
+    for (const Vec2& p : t) all.add(p);
+  const double scale = std::max((all.hi - all.lo).maxCoeff(), 1e-300);
+  for (std::size_t f = first; f < uv.size(); ++f) {
+    const SatAxes af(uv[f]);
+    detail::Box2 box;
+    for (const Vec2& p : uv[f]) box.add(p);
+    for (std::size_t g = 0; g < f; ++g) {
+      // Disjoint boxes: some edge normal separates the triangles, as the BVH's box test assumes.
+      bool apart = false;
+      for (int k = 0; k < 2 && !apart; ++k) {
+        const double lo = std::min({uv[g][0][k], uv[g][1][k], uv[g][2][k]});
+        const double hi = std::max({uv[g][0][k], uv[g][1][k], uv[g][2][k]});
+        apart = hi < box.lo[k] || lo > box.hi[k];
+      }
+      if (apart) continue;
+      const SatAxes ag(uv[g]);
+      const double tol = std::max(1e-9 * std::min(af.longest, ag.longest), 1e-15 * scale);
+      if (interiors_overlap(uv[f], af, uv[g], ag, tol)) return true;
+    }
+  }
+  return false;
+}
+
 MeshChart::MeshChart(std::vector<Tri> corner_uv, const ChartDomain& domain, const std::string& label) {
   require(!corner_uv.empty(), label + ": a (u, v) chart needs at least one face");
   require(domain.u_max > domain.u_min && domain.v_max > domain.v_min,

@@ -36,6 +36,7 @@ struct AtlasStats {
   double mean_charts_per_face = 0;  ///< overlap: 1 = a partition
   std::size_t cover_faces_added = 0;  ///< faces added to grown charts so that every interior edge lies in one
   std::size_t cover_charts_added = 0; ///< small charts added around edges no grown chart could take
+  std::size_t cover_fans_closed = 0;  ///< inner vertices whose fan a chart was extended to hold whole
 };
 
 class MeshAtlas {
