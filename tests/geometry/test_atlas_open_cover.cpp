@@ -11,6 +11,8 @@
 #include <iostream>
 #include <map>
 
+#include <tbb/global_control.h>
+
 #include "strata/geometry/mesh_atlas.hpp"
 #include "strata/geometry/mesh_chart.hpp"
 #include "strata/geometry/mesh_io.hpp"
@@ -125,6 +127,26 @@ INSTANTIATE_TEST_SUITE_P(Meshes, AtlasOpenCover,
                            for (char& ch : n) if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
                            return n;
                          });
+
+// The closing step is sequential and the maps are taken in seeding order: the same atlas, to the
+// bit, on one thread as on all (femur: faces taken across edges, small charts added, fans closed).
+TEST(AtlasOpenCover, IsTheSameOnOneThreadAsOnAll) {
+  const TriangleMesh mesh = load_mesh(mesh_path("femur.off"));
+  const MeshAtlas all(mesh);
+  const MeshAtlas one = [&] {
+    tbb::global_control serial(tbb::global_control::max_allowed_parallelism, 1);
+    return MeshAtlas(mesh);
+  }();
+  ASSERT_GT(all.stats().cover_charts_added, 0u);
+  ASSERT_EQ(one.size(), all.size());
+  for (int id = 0; id < all.size(); ++id) {
+    ASSERT_EQ(one.chart(id).faces(), all.chart(id).faces()) << "chart " << id;
+    for (std::size_t l = 0; l < all.chart(id).faces(); ++l) {
+      EXPECT_EQ(one.global_face(id, static_cast<int>(l)), all.global_face(id, static_cast<int>(l)));
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(one.chart(id).corner_uv()[l][k], all.chart(id).corner_uv()[l][k]);
+    }
+  }
+}
 
 }  // namespace
 }  // namespace strata
