@@ -116,17 +116,8 @@ TEST_P(AtlasOpenCover, EveryInteriorEdgeLiesInsideSomeChart) {
   }
 }
 
-// Genus >= 1, several borders, genus 0 with protrusions and sharp features, an open disk, quads.
-INSTANTIATE_TEST_SUITE_P(Meshes, AtlasOpenCover,
-                         ::testing::Values("elephant.off", "knot1.off", "eight.off", "femur.off", "elk.off",
-                                           "head.off", "lion.off", "pig.off", "bunny00.off", "armadillo.off",
-                                           "cow.off", "fandisk.off", "mushroom.off", "torus_quad.off",
-                                           "cube_quad.off"),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& ch : n) if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Meshes, AtlasOpenCover, ::testing::ValuesIn(test_chart::kAtlasMeshes),
+                         test_chart::MeshFileName{});
 
 // The closing step is sequential and the maps are taken in seeding order: the same atlas, to the
 // bit, on one thread as on all (femur: faces taken across edges, small charts added, fans closed).

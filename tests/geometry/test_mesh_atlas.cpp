@@ -130,17 +130,8 @@ TEST_P(AtlasOnMesh, CoversEveryFaceWithDiskChartsThatRoundTrip) {
   EXPECT_LE(worst, tol);
 }
 
-// Genus >= 1, several borders, genus 0 with protrusions, sharp features, an open disk.
-INSTANTIATE_TEST_SUITE_P(Meshes, AtlasOnMesh,
-                         ::testing::Values("elephant.off", "knot1.off", "eight.off", "femur.off", "elk.off",
-                                           "head.off", "lion.off", "pig.off", "bunny00.off", "armadillo.off",
-                                           "cow.off", "fandisk.off", "mushroom.off", "torus_quad.off",
-                                           "cube_quad.off"),
-                         [](const auto& info) {
-                           std::string n = info.param;
-                           for (char& c : n) if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-                           return n;
-                         });
+INSTANTIATE_TEST_SUITE_P(Meshes, AtlasOnMesh, ::testing::ValuesIn(test_chart::kAtlasMeshes),
+                         test_chart::MeshFileName{});
 
 TEST(MeshAtlas, RefusesBadIdsAndPointsOutsideTheTargetChart) {
   const TriangleMesh mesh = load_mesh(mesh_path("knot1.off"));

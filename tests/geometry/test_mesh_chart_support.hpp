@@ -3,10 +3,12 @@
 // brute-force locate (every uv triangle, every periodic shift) as independent reference.
 #include "test_random.hpp"
 #include <Eigen/Geometry>
+#include <cctype>
 #include <cmath>
 #include <numbers>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "strata/geometry/mesh.hpp"
 #include "strata/geometry/mesh_chart.hpp"
@@ -17,6 +19,23 @@ namespace strata::test_chart {
 inline constexpr double kPi = std::numbers::pi;
 
 inline std::string mesh_path(const std::string& name) { return std::string(STRATA_MESH_DIR) + "/" + name; }
+
+/// The atlas tests' meshes (#12): genus >= 1, several borders, genus 0 with protrusions and
+/// sharp features, an open disk, quads.
+inline const std::vector<std::string> kAtlasMeshes = {
+    "elephant.off", "knot1.off",   "eight.off",  "femur.off",   "elk.off",     "head.off",       "lion.off",     "pig.off",
+    "bunny00.off",  "armadillo.off", "cow.off", "fandisk.off", "mushroom.off", "torus_quad.off", "cube_quad.off"};
+
+/// A GoogleTest name for a mesh file parameter ("torus_quad.off" -> "torus_quad_off").
+struct MeshFileName {
+  template <class Info>
+  std::string operator()(const Info& info) const {
+    std::string n = info.param;
+    for (char& c : n)
+      if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+    return n;
+  }
+};
 
 /// |a - b| for u or non-periodic v, the distance modulo the period for periodic v.
 inline double v_distance(const ChartDomain& d, double a, double b) {
