@@ -79,6 +79,15 @@ struct SatAxes {
   }
 };
 
+// MeshChart::check's tolerance for a pair: the overlap two triangles may have and still count as
+// touching, relative to the smaller one, with a floor relative to the chart's size `scale`.
+double overlap_tolerance(const SatAxes& a, const SatAxes& b, double scale) {
+  return std::max(1e-9 * std::min(a.longest, b.longest), 1e-15 * scale);
+}
+
+// A chart's size for that floor: the longer side of its uv bounds.
+double chart_scale(const detail::Box2& bounds) { return std::max((bounds.hi - bounds.lo).maxCoeff(), 1e-300); }
+
 // Separating-axis test: the interiors of a and b (with their axes sa, sb) overlap by more than tol
 // along every edge normal of both.
 bool interiors_overlap(const Tri& a, const SatAxes& sa, const Tri& b, const SatAxes& sb, double tol) {
@@ -193,8 +202,7 @@ void check_orientation(const std::vector<Tri>& uv, ChartCheck& out) {
 void check_overlaps(const std::vector<Tri>& uv, const ChartDomain& domain, const detail::UvBvh& bvh, ChartCheck& out,
                     bool any_overlap = false) {
   const double period = domain.v_max - domain.v_min;
-  const detail::Box2 all = bvh.bounds();
-  const double scale = std::max((all.hi - all.lo).maxCoeff(), 1e-300);
+  const double scale = chart_scale(bvh.bounds());
   std::vector<double> shifts{0.0};
   if (domain.v_periodic) shifts = {0.0, -period, period};
   std::vector<SatAxes> axes;
@@ -221,7 +229,7 @@ void check_overlaps(const std::vector<Tri>& uv, const ChartDomain& domain, const
           // Each unshifted pair once (g > f, backwards g < f); shifted copies against everything, itself included.
           if (dv == 0 && (backwards ? g >= static_cast<int>(f) : g <= static_cast<int>(f))) return;
           if (dv != 0 && g < static_cast<int>(f)) return;
-          const double tol = std::max(1e-9 * std::min(axes[f].longest, axes[g].longest), 1e-15 * scale);
+          const double tol = overlap_tolerance(axes[f], axes[g], scale);
           // A shifted copy has axes of its own (the shift rounds); an unshifted one has them ready.
           const bool overlap = dv == 0 ? interiors_overlap(tf, axes[f], uv[g], axes[g], tol)
                                        : interiors_overlap(tf, SatAxes(tf), uv[g], axes[g], tol);
@@ -329,26 +337,22 @@ std::optional<MeshChart> detail::ChartOrNone::make(std::vector<Tri> corner_uv, c
 }
 
 bool detail::overlaps_from(const std::vector<Tri>& uv, std::size_t first) {
-  detail::Box2 all;  // the scale check_overlaps takes from its BVH's bounds
-  for (const Tri& t : uv)
-    for (const Vec2& p : t) all.add(p);
-  const double scale = std::max((all.hi - all.lo).maxCoeff(), 1e-300);
+  auto box_of = [](const Tri& t) {
+    detail::Box2 box;
+    for (const Vec2& p : t) box.add(p);
+    return box;
+  };
+  detail::Box2 all;  // the bounds check_overlaps takes its scale from (its BVH's)
+  for (const Tri& t : uv) all.add(box_of(t));
+  const double scale = chart_scale(all);
   for (std::size_t f = first; f < uv.size(); ++f) {
     const SatAxes af(uv[f]);
-    detail::Box2 box;
-    for (const Vec2& p : uv[f]) box.add(p);
+    const detail::Box2 box = box_of(uv[f]);
     for (std::size_t g = 0; g < f; ++g) {
       // Disjoint boxes: some edge normal separates the triangles, as the BVH's box test assumes.
-      bool apart = false;
-      for (int k = 0; k < 2 && !apart; ++k) {
-        const double lo = std::min({uv[g][0][k], uv[g][1][k], uv[g][2][k]});
-        const double hi = std::max({uv[g][0][k], uv[g][1][k], uv[g][2][k]});
-        apart = hi < box.lo[k] || lo > box.hi[k];
-      }
-      if (apart) continue;
+      if (!box.overlaps(box_of(uv[g]))) continue;
       const SatAxes ag(uv[g]);
-      const double tol = std::max(1e-9 * std::min(af.longest, ag.longest), 1e-15 * scale);
-      if (interiors_overlap(uv[f], af, uv[g], ag, tol)) return true;
+      if (interiors_overlap(uv[f], af, uv[g], ag, overlap_tolerance(af, ag, scale))) return true;
     }
   }
   return false;
