@@ -13,6 +13,7 @@
 #include "strata/geometry/tessellate.hpp"
 #include "strata/kinematics/finger.hpp"
 #include "strata/kinematics/hand.hpp"
+#include "strata/planner/space_chart.hpp"
 
 namespace strata::app {
 namespace fs = std::filesystem;
@@ -253,7 +254,11 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
       for (std::size_t j = i0; j <= i1; ++j) {
         const std::vector<double>& row = csv.rows[kept[j]];
         const int chart = fc[i].chart < 0 ? 0 : static_cast<int>(row[fc[i].chart]);
-        const Vec3 foot = object->lift({row[fc[i].u], row[fc[i].v], 0, chart}, ProjectionMode::smooth).surface_point;
+        const Vec3 uvz(row[fc[i].u], row[fc[i].v], row[fc[i].z]);
+        // In the space chart (u, v, z) place the fingertip itself; its foot is its closest point.
+        const Vec3 foot = chart == kSpaceChart
+                              ? object->project(space_chart_origin(*object) + uvz, ProjectionMode::closest).point
+                              : object->lift({uvz.x(), uvz.y(), 0, chart}, ProjectionMode::smooth).surface_point;
         Eigen::Matrix3d R;
         for (int c = 0; c < 9; ++c) R(c / 3, c % 3) = row[cr[c]];
         const Vec3 palm = R * foot + Vec3(row[cp[0]], row[cp[1]], row[cp[2]]);

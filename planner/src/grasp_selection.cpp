@@ -320,7 +320,7 @@ namespace {
 // The relocation path of check_relocation_path with the fingertip lifted to h.
 RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
                               const SurfaceSample& from_sample, const SurfaceSample& to_sample,
-                              const std::vector<JointVec>* others, double h, RouteCache* routes) {
+                              const std::vector<JointVec>* others, double h, PathRound round, RouteCache* routes) {
   const Finger& f = ctx.hand.fingers[static_cast<std::size_t>(finger)];
   // A free finger carries no load: its path only needs half the margin (but stays inside the limits).
   const double margin = 0.5 * ctx.request.joint_margin;
@@ -338,7 +338,8 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
   // largest |d tip| / |d(u, v)| between each two IK samples makes the leg's stretch profile
   // (its timing, leg_timing.hpp). Keeps the path if it is feasible and has more margin than the
   // best so far.
-  auto follow_path = [&](std::vector<ChartLeg> legs) {
+  // `space`: a path through the space chart instead of chart legs (legs empty; RelocationPath::space).
+  auto follow_path = [&](std::vector<ChartLeg> legs, std::vector<Vec3> space = {}) {
     std::vector<Vec3> tips;
     tips.reserve(static_cast<std::size_t>(2 * nz + 64));
     for (int k = 0; k < nz; ++k) tips.push_back(ctx.tip(finger, from_sample.uv, h * (k + 1) / nz, from_sample.chart));
@@ -373,8 +374,15 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
       }
     };
     for (ChartLeg& g : legs) leg(g, ctx.chart_samples((g.end - g.start).norm()));
-    const ChartLeg& last = legs.back();
-    for (int k = 0; k < nz; ++k) tips.push_back(ctx.tip(finger, last.end, h * (1.0 - double(k + 1) / nz), last.chart));
+    // Each one-axis move of the space staircase: straight in space, sampled every max_gap.
+    for (const Vec3& corner : space) {
+      const Vec3 a = tips.back();
+      const int n = std::max(1, static_cast<int>(std::ceil((corner - a).norm() / max_gap)));
+      for (int j = 1; j <= n; ++j) tips.push_back(j == n ? corner : Vec3(a + (corner - a) * (double(j) / n)));
+    }
+    const Vec2 end_uv = legs.empty() ? to_sample.uv : legs.back().end;
+    const int end_chart = legs.empty() ? to_sample.chart : legs.back().chart;
+    for (int k = 0; k < nz; ++k) tips.push_back(ctx.tip(finger, end_uv, h * (1.0 - double(k + 1) / nz), end_chart));
     // The tip centre keeps half the lift height (plus its radius) from the object on the chart
     // legs; the lift and put-down (the first and last nz targets) leave and reach the surface.
     const int legs_end = static_cast<int>(tips.size()) - nz;
@@ -408,19 +416,41 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
       best.height = h;
       best.q_end = t.q;
       best.legs = std::move(legs);
+      best.space = std::move(space);
+      best.end_uv = end_uv;
+      best.end_chart = end_chart;
     }
   };
   // A leg that leaves its chart's image (PlannerContext::lift throws) makes the path infeasible;
   // every other error (the time limit among them) goes on up.
-  auto try_path = [&](std::vector<ChartLeg> legs) {
+  auto try_path = [&](std::vector<ChartLeg> legs, std::vector<Vec3> space = {}) {
     try {
-      follow_path(std::move(legs));
+      follow_path(std::move(legs), std::move(space));
     } catch (const OutsideChartImage&) {
     }
   };
-  // With `routes`, only the route over the surface (the caller tried everything else first).
+  // Through free space (the caller tried every chart path first): from the top of the lift
+  // to the top of the descent, along the straight segment between them as a staircase of
+  // one-axis moves in the space chart, one step every kChordStep (each x, then y, then z).
+  if (round == PathRound::space) {
+    const Vec3 a = ctx.tip(finger, from_sample.uv, h, from_sample.chart), b = ctx.tip(finger, to_sample.uv, h, to_sample.chart);
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).norm() / kChordStep)));
+    std::vector<Vec3> corners;
+    Vec3 at = a;
+    for (int k = 1; k <= steps; ++k) {
+      const Vec3 next = k == steps ? b : Vec3(a + (b - a) * (double(k) / steps));
+      for (int axis = 0; axis < 3; ++axis) {
+        if (next[axis] == at[axis]) continue;
+        at[axis] = next[axis];
+        corners.push_back(at);
+      }
+    }
+    if (!corners.empty()) try_path({}, std::move(corners));
+    return best;
+  }
+  // With PathRound::routes, only the route over the surface (the caller tried the chart paths first).
   // In each chart holding both contacts (on an atlas, relabelled into it): u then v, or v then u.
-  if (routes == nullptr)
+  if (round == PathRound::charts)
     for (const int chart : shared_charts(ctx, from_sample, to_sample)) {
       const Vec2 from = relabelled(ctx, from_sample, chart).uv;
       const Vec2 to = nearest_copy(ctx, chart, from, relabelled(ctx, to_sample, chart).uv);
@@ -472,7 +502,7 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
     if (step_to(step_to, to_sample, p1, 0) && !legs.empty()) try_path(legs);
   };
   // First the chord: a waypoint every kChordStep along the segment between the contacts.
-  if (routes == nullptr) {
+  if (round == PathRound::charts) {
     const int steps = std::max(2, static_cast<int>(std::ceil((p1 - p0).norm() / kChordStep)));
     std::vector<std::pair<SurfaceSample, Vec3>> waypoints;
     bool on_surface = true;
@@ -490,7 +520,7 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
   // Else a route over the surface through the candidates whose lifted point the finger reaches
   // (surface_routes.hpp): where the chord's closest points jump across a gap (no chart holds
   // both sides), or where the chord's way leaves the finger's workspace.
-  if (routes == nullptr) return best;
+  if (round != PathRound::routes || routes == nullptr) return best;
   // By value: the routes outlive this call (later path checks of the same choice reuse them).
   SurfaceRoutes& via = routes->at(h, [&ctx, &f, pose, finger, h, margin](int c) {
     const SurfaceSample& s = ctx.candidates[static_cast<std::size_t>(c)];
@@ -515,14 +545,14 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
 
 RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
                                      const SurfaceSample& from_sample, const SurfaceSample& to_sample,
-                                     const std::vector<JointVec>* others, RouteCache* routes) {
+                                     const std::vector<JointVec>* others, PathRound round, RouteCache* routes) {
   // The requested height first; if no path clears the object there, a higher one: over a
   // recess or between protrusions the fingertip at height h comes closer than h/2 to the object,
   // higher up the smoothed lift keeps more of its height (docs/planner.md, "Relocation").
   const double h = lift_to_height(ctx, finger, from_sample);
   RelocationPath path;
   for (const double factor : kLiftHeightFactors) {
-    path = path_at_height(ctx, finger, pose, q_start, from_sample, to_sample, others, factor * h, routes);
+    path = path_at_height(ctx, finger, pose, q_start, from_sample, to_sample, others, factor * h, round, routes);
     if (path.ok) break;
   }
   return path;
@@ -795,9 +825,13 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
   // Surface routes (surface_routes.hpp) only if no candidate's path works without them: where
   // the chord's staircase works it is shorter, and choices that plan today stay as they are
   // (fandisk 360 degrees took longer paths into a dead end when routes came first).
+  // Last, a move through free space (space_chart.hpp), only where no path over the surface
+  // works, and only in the keep-relocatable attempt (the one that searches, planner.cpp): every
+  // plan the greedy first attempt finds stays as it was.
   std::vector<char> retry(nc, 0);
-  for (const bool with_routes : {false, true}) {
-    if (with_routes && ctx.candidate_source != CandidateSource::surface_spread) break;
+  for (const PathRound round : {PathRound::charts, PathRound::routes, PathRound::space}) {
+    if (round == PathRound::routes && ctx.candidate_source != CandidateSource::surface_spread) continue;
+    if (round == PathRound::space && !ctx.keep_relocatable) continue;
     for (const Pass& pass : passes) {
       const int threshold = pass.threshold;
       int tried = 0;
@@ -819,7 +853,7 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
           }
           if (relocatable[c] != 1) continue;
         }
-        if (path_ok[c] < 0 || (with_routes && retry[c])) {
+        if (path_ok[c] < 0 || (round != PathRound::charts && retry[c])) {
           path_ok[c] = 0;
           retry[c] = 0;
           const SurfaceSample& cand = ctx.candidates[c];
@@ -831,16 +865,16 @@ std::optional<RelocationChoice> choose_relocation(const PlannerContext& ctx, int
             screen = ctx.epsilon(rest, help_edges) >= ctx.request.min_epsilon;
           }
           if (screen) {
-            paths[c] = check_relocation_path(ctx, finger, pose, q_now, contacts[fi], cand, &q, with_routes ? &routes : nullptr);
+            paths[c] = check_relocation_path(ctx, finger, pose, q_now, contacts[fi], cand, &q, round, &routes);
             path_ok[c] = paths[c].ok ? 1 : 0;
-            retry[c] = !paths[c].ok && !with_routes;
+            retry[c] = !paths[c].ok && round != PathRound::space;
           }
         }
         if (path_ok[c] != 1) continue;
         RelocationChoice choice;
         choice.target = ctx.candidates[c];
-        choice.target.uv = paths[c].legs.back().end;  // unwrapped, in the last leg's chart
-        choice.target.chart = paths[c].legs.back().chart;
+        choice.target.uv = paths[c].end_uv;  // unwrapped, in the last leg's chart
+        choice.target.chart = paths[c].end_chart;
         choice.path = paths[c];
         choice.candidate = static_cast<int>(c);
         // The caller compares the room with staying: report it exactly (rescore if it was capped).

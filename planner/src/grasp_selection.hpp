@@ -46,7 +46,22 @@ struct RelocationPath {
   /// The moves at height h after the lift, in order: two for the L-shaped paths, more for a
   /// staircase (surface-spread candidates, docs/planner.md). The last one ends at the new
   /// contact, in its chart (with v unwrapped next to the start: the shortest way round).
+  /// Empty for a path through the space chart.
   std::vector<ChartLeg> legs;
+  /// A path through free space instead (space_chart.hpp): the fingertip centre's object-frame
+  /// positions at the corners of a staircase of one-axis moves, from the top of the lift (not
+  /// included) to the top of the descent onto the new contact. Empty for a path in charts.
+  std::vector<Vec3> space;
+  /// The new contact's (u, v) (unwrapped next to the start in the last leg's chart) and chart.
+  Vec2 end_uv = Vec2::Zero();
+  int end_chart = 0;
+};
+
+/// Which relocation paths check_relocation_path tries (choose_relocation's rounds, in order).
+enum class PathRound {
+  charts,  ///< L-shaped paths in a chart holding both contacts, then the chord's staircase
+  routes,  ///< only the staircase along a route over the surface (surface-spread candidates)
+  space,   ///< only the move through free space between the two lifted tips (space_chart.hpp)
 };
 
 /// Surface routes from one contact (grasp_selection.cpp), shared by the path checks of one relocation choice.
@@ -56,12 +71,14 @@ struct RouteCache;
 /// With `others` (every finger's joints, the object still), the path also keeps clear of the
 /// other fingers (PlannerContext::clears_finger).
 /// The contacts' tangent balls (SurfaceSample::ball) certify the links near them on the lift
-/// and the descent. With `routes` (surface-spread candidates) only one path is tried: the
-/// staircase along a route over the candidates (surface_routes.hpp); choose_relocation passes
-/// them in a second round, after no candidate's L-shaped or chord path worked.
+/// and the descent. `round` says which paths are tried (PathRound); PathRound::routes needs
+/// `routes` (surface-spread candidates): the staircase along a route over the candidates
+/// (surface_routes.hpp). choose_relocation tries a round only after no candidate's path of the
+/// rounds before worked.
 RelocationPath check_relocation_path(const PlannerContext& ctx, int finger, const Pose& pose, const JointVec& q_start,
                                      const SurfaceSample& from, const SurfaceSample& to,
-                                     const std::vector<JointVec>* others = nullptr, RouteCache* routes = nullptr);
+                                     const std::vector<JointVec>* others = nullptr,
+                                     PathRound round = PathRound::charts, RouteCache* routes = nullptr);
 
 /// Step 1: initial contacts and joints. poses[0] is the initial pose, then the first motion.
 /// Explicit contacts that are unusable throw strata::Error; a search that finds no grasp whose

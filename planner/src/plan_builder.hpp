@@ -8,6 +8,7 @@
 #include "planner_context.hpp"
 #include "strata/fictitious/fictitious_system.hpp"
 #include "strata/planner/plan.hpp"
+#include "strata/planner/space_chart.hpp"
 #include "strata/planner/time_scaling.hpp"
 
 namespace strata::detail {
@@ -82,13 +83,22 @@ class PlanBuilder {
     x[finger_coordinate(finger, 1)] = uv.y();
     charts[static_cast<std::size_t>(finger)] = chart;
   }
+  /// Relabels lifted finger i into `chart` with all three coordinates (into or out of the space
+  /// chart, space_chart.hpp: the same fingertip position, so again no flow and no time).
+  void relabel(int finger, const Vec3& uvz, int chart) {
+    relabel(finger, Vec2(uvz.x(), uvz.y()), chart);
+    x[finger_coordinate(finger, 2)] = uvz.z();
+  }
 
  private:
   double duration(int coordinate, double delta) const {
     const PlanRequest& r = ctx_.request;
     double speed = r.linear_speed;
     if (coordinate >= 3 && coordinate < 6) speed = r.angular_speed;
-    if (coordinate >= StateLayout::kPoseDim && StateLayout::which_of_index(coordinate) != 2) speed = r.chart_speed;
+    // u and v move at the chart speed, except in the space chart, where all three are lengths.
+    if (coordinate >= StateLayout::kPoseDim && StateLayout::which_of_index(coordinate) != 2 &&
+        charts[static_cast<std::size_t>(StateLayout::finger_of_index(coordinate))] != kSpaceChart)
+      speed = r.chart_speed;
     return std::max(r.min_segment_duration, peak_rate(r.time_scaling) * std::abs(delta) / speed);
   }
 

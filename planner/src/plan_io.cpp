@@ -11,6 +11,7 @@
 #include <ostream>
 
 #include "strata/geometry/error.hpp"
+#include "strata/planner/space_chart.hpp"
 #include "strata/planner/palm_flows.hpp"
 
 namespace strata {
@@ -71,7 +72,8 @@ void write_plan_json(std::ostream& out, const Plan& plan, const Trajectory* traj
   for (int i = 0; i < plan.fingers; ++i)
     initial.push_back({plan.initial_state[finger_coordinate(i, 0)], plan.initial_state[finger_coordinate(i, 1)]});
   inputs["initial_contacts"] = initial;
-  const bool atlas = plan.chart_count > 1;
+  // Charts are written where they are not all 0: on an atlas, and where a finger moves through space.
+  const bool atlas = plan.chart_count > 1 || uses_space_chart(plan);
   if (atlas) inputs["initial_charts"] = plan.initial_charts;
   inputs["initial_contacts_given"] = !r.initial_contacts.empty();
 
@@ -133,7 +135,7 @@ std::string trajectory_csv_header(int fingers, bool charts) {
 }
 
 void write_trajectory_csv(std::ostream& out, const Trajectory& traj) {
-  const bool charts = traj.chart_count > 1;
+  const bool charts = traj.chart_count > 1 || traj.space_chart;
   out << trajectory_csv_header(traj.fingers, charts) << '\n';
   std::string line;
   for (const TrajectorySample& s : traj.samples) {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "leg_timing.hpp"
+#include "strata/planner/space_chart.hpp"
 #include "strata/planner/time_scaling.hpp"
 
 namespace strata::detail {
@@ -89,28 +90,64 @@ bool RelocationPhase::relocate(int i, int help) {
 
 void RelocationPhase::append_flows(int i, const RelocationChoice& choice, int id) {
   const std::size_t fi = static_cast<std::size_t>(i);
-  const PlanRequest& r = ctx_.request;
-  // Moving-off flow z_i: 0 -> h, moving-on flows u_i, v_i at height h, z_i: h -> 0.
+  // Moving-off flow z_i: 0 -> h, moving-on flows at height h (u_i, v_i in charts of the surface,
+  // or x, y, z in the space chart), z_i: h -> 0.
   const std::vector<int> holding = all_but(ctx_.fingers, i);
-  const Vec2 from = contacts_[fi].uv;
   const double h = choice.path.height;
-  // Joints at each flow's end: IK branch closest to the previous flow's end (the path
-  // check followed the same path densely, so this is the continuous branch).
-  auto joints_at = [&](const Vec2& uv, double z, int chart) {
-    std::vector<JointVec> qs = b_.q;
-    JointVec qn;
-    double m = 0;
-    if (ik_step(ctx_.hand.fingers[fi], b_.pose().apply(ctx_.tip(i, uv, z, chart)), b_.q[fi], -kInf, qn, m, kInf)) qs[fi] = qn;
-    return qs;
-  };
   const int zc = finger_coordinate(i, 2);
+  b_.add(zc, h, holding, -1, id, joints_at(i, ctx_.tip(i, contacts_[fi].uv, h, b_.charts[fi])));
+  if (!choice.path.space.empty()) {
+    append_space_flows(i, choice, id);
+  } else {
+    append_leg_flows(i, choice, id);
+  }
+  std::vector<JointVec> q_down = b_.q;
+  q_down[fi] = choice.path.q_end;
+  b_.add(zc, -h, holding, -1, id, q_down);
+}
+
+std::vector<JointVec> RelocationPhase::joints_at(int i, const Vec3& tip) const {
+  const std::size_t fi = static_cast<std::size_t>(i);
+  // IK branch closest to the previous flow's end (the path check followed the same path
+  // densely, so this is the continuous branch).
+  std::vector<JointVec> qs = b_.q;
+  JointVec qn;
+  double m = 0;
+  if (ik_step(ctx_.hand.fingers[fi], b_.pose().apply(tip), b_.q[fi], -kInf, qn, m, kInf)) qs[fi] = qn;
+  return qs;
+}
+
+void RelocationPhase::append_space_flows(int i, const RelocationChoice& choice, int id) {
+  // At the top of the lift the fingertip's (u, v, z) are relabelled into the space chart (its
+  // object-frame position less the chart's origin), moved one axis at a time through the
+  // staircase's corners, and relabelled into the new contact's chart at the top of the descent.
+  const std::vector<int> holding = all_but(ctx_.fingers, i);
+  const Vec3 o = space_chart_origin(ctx_.object);
+  const double h = choice.path.height;
+  Vec3 at = ctx_.tip(i, contacts_[static_cast<std::size_t>(i)].uv, h, b_.charts[static_cast<std::size_t>(i)]);
+  b_.relabel(i, Vec3(at - o), kSpaceChart);
+  for (const Vec3& corner : choice.path.space) {
+    for (int axis = 0; axis < 3; ++axis)
+      if (corner[axis] != at[axis]) {
+        const double d = corner[axis] - at[axis];
+        at[axis] = corner[axis];
+        b_.add(finger_coordinate(i, axis), d, holding, -1, id, joints_at(i, at));
+      }
+  }
+  b_.relabel(i, Vec3(choice.path.end_uv.x(), choice.path.end_uv.y(), h), choice.path.end_chart);
+}
+
+void RelocationPhase::append_leg_flows(int i, const RelocationChoice& choice, int id) {
+  const std::size_t fi = static_cast<std::size_t>(i);
+  const PlanRequest& r = ctx_.request;
+  const std::vector<int> holding = all_but(ctx_.fingers, i);
+  const double h = choice.path.height;
   // A chart leg lasts long enough for the fingertip's peak speed to stay below kMaxFreeTipSpeed
   // at its stretch (longer only on charts that squeeze the surface), and is cut into several
   // flows of its coordinate where that saves time (leg_timing.hpp). 10 % below the cap: the
   // stretch is sampled (chords <= kStretchGap), and high above a mesh the sampled value can miss
   // some of it (cow.off at h = 0.2: 6.5 % measured).
   const LegTiming timing{r.time_scaling, r.chart_speed, kMaxFreeTipSpeed / 1.1, r.min_segment_duration};
-  b_.add(zc, h, holding, -1, id, joints_at(from, h, b_.charts[fi]));
   // The chart legs (u then v, v then u, or a staircase): each moves one coordinate. On an
   // atlas a leg in another chart starts with the fingertip's (u, v) relabelled into it (the
   // same point at the same height; no flow, no time).
@@ -124,14 +161,11 @@ void RelocationPhase::append_flows(int i, const RelocationChoice& choice, int id
       const bool last = piece.t == 1.0;
       const double dk = last ? d - moved : d * (piece.t - t);
       b_.add(finger_coordinate(i, axis), dk, holding, -1, id,
-             joints_at(last ? next : Vec2(at + (next - at) * piece.t), h, g.chart), piece.duration);
+             joints_at(i, ctx_.tip(i, last ? next : Vec2(at + (next - at) * piece.t), h, g.chart)), piece.duration);
       moved += dk;
       t = piece.t;
     }
   }
-  std::vector<JointVec> q_down = b_.q;
-  q_down[fi] = choice.path.q_end;
-  b_.add(zc, -h, holding, -1, id, q_down);
 }
 
 }  // namespace strata::detail

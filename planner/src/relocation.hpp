@@ -45,8 +45,14 @@ class RelocationPhase {
  private:
   /// Relocates finger i (helping finger `help` if >= 0); false if not possible or not useful.
   bool relocate(int i, int help);
-  /// Appends the relocation's flows (lift, chart legs, put down) for finger i to the plan.
+  /// Appends the relocation's flows (lift, chart legs or space moves, put down) for finger i to the plan.
   void append_flows(int i, const RelocationChoice& choice, int id);
+  /// The moves at height h: the chart legs (one coordinate each), or the space chart's staircase.
+  void append_leg_flows(int i, const RelocationChoice& choice, int id);
+  void append_space_flows(int i, const RelocationChoice& choice, int id);
+  /// Every finger's joints, finger i's at the IK branch for fingertip centre `tip` (object frame)
+  /// closest to its current joints.
+  std::vector<JointVec> joints_at(int i, const Vec3& tip) const;
 
   const PlannerContext& ctx_;
   Plan& plan_;

@@ -114,7 +114,7 @@ trajectory   dict of NumPy arrays, trajectory.csv's columns (m samples, n finger
                              "(chart \"auto\" on a mesh); else \"\"")
       .def_property_readonly("trajectory", [](const PyPlan& p) { return p.trajectory; },
                              "trajectory.csv as NumPy arrays: t (m), p, phi (m, 3), R (m, 3, 3), u, v, z, contact "
-                             "and chart (m, fingers; chart: the chart of (u, v), 0 on one-chart objects), tip, q "
+                             "and chart (m, fingers; chart: the chart of (u, v), 0 on one-chart objects, -1 in the space chart), tip, q "
                              "(m, fingers, 3)")
       .def("to_json", [](const PyPlan& p) { return plan_json(p.run); }, "The text of plan.json.")
       .def(

@@ -16,6 +16,7 @@
 #include "strata/kinematics/finger.hpp"
 #include "strata/kinematics/hand.hpp"
 #include "strata/planner/plan.hpp"
+#include "strata/planner/space_chart.hpp"
 #include "strata/planner/trajectory.hpp"
 
 namespace strata::test {
@@ -76,7 +77,8 @@ inline PhysicalMeasures check_physical(const Plan& plan, const Trajectory& tr, c
       if (!fs.contact && seg.relocation >= 0) {
         const double c = object.project(tip_obj).coords.z - f.tip_radius;
         peak[static_cast<std::size_t>(seg.relocation)] = std::max(peak[static_cast<std::size_t>(seg.relocation)], c);
-        const bool leg = StateLayout::which_of_index(seg.coordinate) != 2;  // a u or v flow: the tip at full lift height
+        // A u or v flow, or any move in the space chart: the tip at full lift height.
+        const bool leg = StateLayout::which_of_index(seg.coordinate) != 2 || seg.charts[i] == kSpaceChart;
         if (leg) m.min_leg_clearance = std::min(m.min_leg_clearance, c);
       }
       if (!dense) continue;

@@ -14,6 +14,7 @@
 #include "strata/kinematics/hand.hpp"
 #include "strata/planner/palm_flows.hpp"
 #include "strata/planner/planner.hpp"
+#include "strata/planner/space_chart.hpp"
 #include "strata/planner/trajectory.hpp"
 
 namespace strata::test {
@@ -78,10 +79,17 @@ inline InvariantMeasures check_plan_invariants(const Plan& p, const Trajectory& 
             << "finger " << i + 1 << " relabelled in contact after segment " << k;
         const int u = finger_coordinate(i, 0), v = u + 1, z = u + 2;
         EXPECT_GT(x[z], 0) << "finger " << i + 1 << " relabelled on the surface after segment " << k;
-        const Vec3 a = object.lift({x[u], x[v], x[z], s.charts[fi]}, ProjectionMode::smooth).point;
-        const Vec3 b = object.lift({next.x0[u], next.x0[v], next.x0[z], next.charts[fi]}, ProjectionMode::smooth).point;
-        EXPECT_LT((a - b).norm(), 1e-9 * diag) << "relabelling moves finger " << i + 1;
+        // The fingertip centre: lifted by its radius in a surface chart, the point itself in the space chart.
+        const double rho = hand.fingers[fi].tip_radius;
+        auto centre = [&](const Eigen::VectorXd& y, int chart) -> Vec3 {
+          if (chart == kSpaceChart) return space_chart_origin(object) + Vec3(y[u], y[v], y[z]);
+          return object.lift({y[u], y[v], y[z] + rho, chart}, ProjectionMode::smooth).point;
+        };
+        EXPECT_LT((centre(x, s.charts[fi]) - centre(next.x0, next.charts[fi])).norm(), 1e-9 * diag)
+            << "relabelling moves finger " << i + 1;
         x[u] = next.x0[u], x[v] = next.x0[v];
+        // Into or out of the space chart all three coordinates change.
+        if (s.charts[fi] == kSpaceChart || next.charts[fi] == kSpaceChart) x[z] = next.x0[z];
       }
       EXPECT_LT((x - next.x0).lpNorm<Eigen::Infinity>(), 1e-12) << "state jumps after segment " << k;
       EXPECT_NEAR(s.t1, next.t0, 1e-12);
@@ -141,7 +149,7 @@ inline InvariantMeasures check_plan_invariants(const Plan& p, const Trajectory& 
           EXPECT_EQ(f.v, tr.samples[k + 1].fingers[i].v);
           EXPECT_EQ(f.chart, tr.samples[k + 1].fingers[i].chart);
         }
-      } else if (f.z + hand.fingers[i].tip_radius <= object.reach(ProjectionMode::smooth).outside) {
+      } else if (f.chart != kSpaceChart && f.z + hand.fingers[i].tip_radius <= object.reach(ProjectionMode::smooth).outside) {
         // Inside the smooth shell lift and project are inverse; above it the lift goes on along
         // the shell's fibres and is not invertible (physical_checks.hpp checks the clearance there).
         m.height = std::max(m.height, std::abs(object.project(local, ProjectionMode::smooth).coords.z -

@@ -11,6 +11,7 @@
 #include "planner_fixture.hpp"
 #include "strata/geometry/error.hpp"
 #include "strata/planner/plan_io.hpp"
+#include "strata/planner/space_chart.hpp"
 
 using namespace strata;
 
@@ -43,6 +44,39 @@ TEST(PlanIo, JsonHasInputsSegmentsSummary) {
                           "min_epsilon", "min_joint_margin", "planning_time"})
     EXPECT_TRUE(j["summary"].contains(key)) << key;
   EXPECT_EQ(j["inputs"]["axis"][2].get<double>(), 1.0);
+}
+
+// A one-chart object whose plan moves a finger through the space chart (id -1) writes the chart
+// labels, as an atlas does: they say which rows' u, v, z are a position in space.
+TEST(PlanIo, SpaceChartLabelsAreWrittenOnOneChartObjects) {
+  const auto& t = small_task();
+  ASSERT_EQ(t.plan.chart_count, 1);
+  ASSERT_FALSE(uses_space_chart(t.plan));
+  std::ostringstream plain;
+  write_plan_json(plain, t.plan, &t.trajectory);
+  EXPECT_FALSE(nlohmann::json::parse(plain.str())["segments"][0].contains("charts"));
+  Plan p = t.plan;
+  ASSERT_FALSE(p.segments.empty());
+  p.segments.back().charts[0] = kSpaceChart;
+  ASSERT_TRUE(uses_space_chart(p));
+  std::ostringstream out;
+  write_plan_json(out, p, nullptr);
+  const auto j = nlohmann::json::parse(out.str());
+  EXPECT_EQ(j["segments"].back()["charts"][0].get<int>(), kSpaceChart);
+  EXPECT_EQ(j["segments"][0]["charts"][0].get<int>(), 0);
+  Trajectory tr = t.trajectory;
+  tr.space_chart = true;
+  tr.samples.back().fingers[0].chart = kSpaceChart;
+  std::ostringstream csv;
+  write_trajectory_csv(csv, tr);
+  std::istringstream in(csv.str());
+  std::string header, line, last;
+  std::getline(in, header);
+  EXPECT_NE(header.find(",chart_1,chart_2,chart_3,chart_4"), std::string::npos) << header;
+  while (std::getline(in, line)) last = line;
+  EXPECT_EQ(last.substr(last.size() - 9), ",-1,0,0,0");
+  // A copy keeps the flag.
+  EXPECT_TRUE(Trajectory(tr).space_chart);
 }
 
 TEST(PlanIo, CoordinateNames) {

@@ -24,6 +24,7 @@
 #include "strata/planner/object_scaling.hpp"
 #include "strata/planner/plan_job.hpp"
 #include "strata/planner/planner.hpp"
+#include "strata/planner/space_chart.hpp"
 
 using namespace strata;
 
@@ -241,6 +242,59 @@ TEST(PlanAtlas, FandiskFullTurn) {
   const Plan& p = mesh_task("fandisk.off", 360, "atlas").plan;
   EXPECT_GT(relabellings(p), 0);
   std::printf("fandisk.off 360 deg on its atlas: %d relabellings\n", relabellings(p));
+}
+
+// bunny00.off turns fully round (issue 11's reach list). On the surface it stopped at 33.3 %: the
+// finger that could not follow reaches its better contacts only lifted, in islands that no move
+// over the surface joins (docs/planner.md, "Known limitations"). Now such a relocation moves
+// through the space chart (space_chart.hpp), under every rule the other relocations follow:
+// expect_planned checks the invariants (the relabellings into and out of the space chart keep
+// the fingertip where it is), the physical rules on the rebuilt links and the free tip speed.
+TEST(PlanAtlas, Bunny00FullTurnThroughSpace) {
+  expect_planned("bunny00.off", 360, "atlas", "atlas of");
+  const MeshTask& t = mesh_task("bunny00.off", 360, "atlas");
+  int space_flows = 0;
+  for (const Segment& s : t.plan.segments)
+    if (s.coordinate >= StateLayout::kPoseDim &&
+        s.charts[static_cast<std::size_t>(StateLayout::finger_of_index(s.coordinate))] == kSpaceChart) {
+      EXPECT_GE(s.relocation, 0) << "a space-chart flow outside a relocation";
+      ++space_flows;
+    }
+  EXPECT_GT(space_flows, 0);
+  // A fingertip in the space chart sits at o + (u, v, z) in the object frame (its joints' FK), in
+  // every sample, away from the surface.
+  const Vec3 o = space_chart_origin(*t.object);
+  const double diag = t.object->bounds().diagonal();
+  const Hand& hand = strata::test::test_hand();
+  int samples = 0;
+  double worst = 0;
+  for (const TrajectorySample& s : t.trajectory.samples)
+    for (std::size_t i = 0; i < s.fingers.size(); ++i)
+      if (const FingerSample& f = s.fingers[i]; f.chart == kSpaceChart) {
+        EXPECT_FALSE(f.contact);
+        const Vec3 tip = s.R.transpose() * (fingertip(hand.fingers[i], f.q) - s.p);
+        worst = std::max(worst, (tip - (o + Vec3(f.u, f.v, f.z))).norm());
+        ++samples;
+      }
+  EXPECT_GT(samples, 0);
+  EXPECT_LT(worst, 1e-9 * diag);
+  std::printf("bunny00.off 360 deg: %d space-chart flows, %d samples in the space chart\n", space_flows, samples);
+}
+
+// The relabelling check covers the space chart: a finger whose space coordinates are off by 1 %
+// of the diagonal where it enters the space chart is reported as moved.
+TEST(PlanAtlas, PlantedSpaceRelabellingThatMovesTheFingerFails) {
+  const MeshTask& t = mesh_task("bunny00.off", 360, "atlas");
+  Plan bad = t.plan;
+  bool planted = false;
+  for (std::size_t k = 1; k < bad.segments.size() && !planted; ++k)
+    for (std::size_t i = 0; i < bad.segments[k].charts.size() && !planted; ++i)
+      if (bad.segments[k].charts[i] == kSpaceChart && bad.segments[k - 1].charts[i] != kSpaceChart) {
+        bad.segments[k].x0[finger_coordinate(static_cast<int>(i), 0)] += 0.01 * t.object->bounds().diagonal();
+        planted = true;
+      }
+  ASSERT_TRUE(planted);
+  EXPECT_TRUE(invariant_failure_contains(bad, t, "relabelling moves finger"));
 }
 
 // The relabelling check is not vacuous: a relabelled finger whose (u, v) in the new chart are

@@ -11,12 +11,13 @@ namespace strata {
 
 /// plan.json: "inputs", "segments" [{t0, t1, contacts (1-based), input, delta}], "summary".
 /// With a trajectory, the summary also carries its FK error and sampled joint margin.
-/// On an atlas (Plan::chart_count > 1) every segment also has "charts" (each finger's chart),
-/// every relocation "from_chart" and "to_chart", and the inputs "initial_charts".
+/// On an atlas (Plan::chart_count > 1), and in a plan where a finger moves through the space
+/// chart (kSpaceChart = -1, space_chart.hpp), every segment also has "charts" (each finger's
+/// chart), every relocation "from_chart" and "to_chart", and the inputs "initial_charts".
 void write_plan_json(std::ostream& out, const Plan& plan, const Trajectory* trajectory = nullptr);
 
 /// Header line of trajectory.csv (no newline) for a hand of `fingers` fingers; with `charts`
-/// (an atlas), chart_1 .. chart_N at the end (the other columns keep their places).
+/// (an atlas, or the space chart in use), chart_1 .. chart_N at the end (the other columns keep their places).
 std::string trajectory_csv_header(int fingers, bool charts = false);
 
 /// trajectory.csv: header, then one row per sample (%.17g).

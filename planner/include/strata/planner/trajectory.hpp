@@ -1,7 +1,8 @@
 #pragma once
 // Realisation (Algorithm 1, step 7): the plan sampled every dt in the real system.
 // Contact fingertips sit on the object's material point p_o + R_o c(u_i, v_i) (no sliding,
-// no rolling), free fingertips at p_o + R_o lift(u_i, v_i, z_i) (smooth mode), and the
+// no rolling), free fingertips at p_o + R_o lift(u_i, v_i, z_i) (smooth mode; in the space chart
+// at p_o + R_o (o + (u_i, v_i, z_i)), space_chart.hpp), and the
 // joints come from the closed-form IK with branch continuity.
 #include <span>
 #include <vector>
@@ -37,6 +38,8 @@ struct Trajectory {
   int fingers = 0;
   /// The object's charts (Plan::chart_count): with more than one, trajectory.csv has chart columns.
   int chart_count = 1;
+  /// Some finger moves in the space chart (space_chart.hpp): trajectory.csv has chart columns too.
+  bool space_chart = false;
   double dt = 0;
   std::vector<TrajectorySample> samples;  ///< t = 0, dt, 2 dt, ..., and the end time last
   std::vector<FingerSample> finger_samples;  ///< samples.size() x fingers; samples[k].fingers views row k
