@@ -165,11 +165,12 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
     for (int i = 0; i < F; ++i) s.z.push_back(csv.rows[k][fc[i].z]), s.contact.push_back(csv.rows[k][fc[i].contact] != 0);
   }
 
-  // Segments, with the relocations they belong to. A relocation is the free finger's lift (a
-  // z_i flow), its moves and its descent (z_i again): the same finger may relocate twice in a row.
+  // Segments, with the relocations they belong to: plan.json names each relocation segment's
+  // relocation. (Files written before it did: a relocation is the free finger's lift (a z_i
+  // flow), its moves and its descent (z_i again); the same finger may relocate twice in a row.)
   json segments = json::array(), relocations = json::array();
   const json& plan_relocations = plan.value("relocations", json::array());
-  int current_finger = 0, z_flows = 0;
+  int current_finger = 0, z_flows = 0, current_id = -1;
   for (const json& s : plan.at("segments")) {
     std::vector<int> contacts = s.at("contacts").get<std::vector<int>>();
     int free_finger = 0;
@@ -178,7 +179,11 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
         if (std::find(contacts.begin(), contacts.end(), i) == contacts.end()) free_finger = i;
     const std::string input = s.value("input", "");
     const bool z_flow = free_finger && input == "z_" + std::to_string(free_finger);
-    if (free_finger && (free_finger != current_finger || (z_flow && z_flows >= 2))) {
+    const int id = s.value("relocation", -1);
+    const bool next_relocation = s.contains("relocation") ? free_finger && id != current_id
+                                                          : free_finger && (free_finger != current_finger || (z_flow && z_flows >= 2));
+    current_id = id;
+    if (next_relocation) {
       z_flows = 0;
       const std::size_t k = relocations.size();
       const json eps = k < plan_relocations.size() ? plan_relocations[k].value("epsilon", json(nullptr)) : json(nullptr);

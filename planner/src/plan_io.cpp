@@ -87,6 +87,7 @@ void write_plan_json(std::ostream& out, const Plan& plan, const Trajectory* traj
                         {"input", coordinate_name(s.coordinate, plan.fingers)},
                         {"delta", s.delta}});
     if (atlas) segments.back()["charts"] = s.charts;
+    if (s.relocation >= 0) segments.back()["relocation"] = s.relocation;
   }
   json relocations = json::array();
   for (const Relocation& rel : plan.relocations) {

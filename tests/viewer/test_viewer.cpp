@@ -249,5 +249,33 @@ TEST(Viewer, LargeRunPageStaysSmallAndKeepsEverySegmentBoundary) {
   EXPECT_EQ(data["relocations"].size(), nlohmann::json::parse(slurp(dir.path / "run" / "plan.json"))["relocations"].size());
 }
 
+// A relocation through the space chart moves its finger's z more than twice (lift, the staircase's
+// z moves, descent); the page takes each segment's relocation from plan.json instead of counting
+// z flows. Planted: one move of the egg's first relocation renamed into a z flow.
+TEST(Viewer, RelocationsComeFromThePlanNotFromCountingZFlows) {
+  ScratchDir dir;
+  const RunResult plan = run_strata("plan --angle 120 --dt 0.01 --no-pictures --out run", dir.path);
+  ASSERT_EQ(plan.status, 0) << plan.err;
+  nlohmann::json p = nlohmann::json::parse(slurp(dir.path / "run" / "plan.json"));
+  const std::size_t count = p["relocations"].size();
+  ASSERT_GE(count, 1u);
+  bool planted = false;
+  for (auto& s : p["segments"])
+    if (s.value("relocation", -1) == 0 && s["input"].get<std::string>()[0] != 'z') {
+      s["input"] = "z_" + std::to_string(p["relocations"][0]["finger"].get<int>());
+      planted = true;
+      break;
+    }
+  ASSERT_TRUE(planted);
+  std::ofstream(dir.path / "run" / "plan.json") << p.dump(2);
+  const RunResult view = run_strata("view run", dir.path);
+  ASSERT_EQ(view.status, 0) << view.err;
+  const std::string page = slurp(dir.path / "run" / "viewer.html");
+  const std::string open = "<script id=\"strata-data\" type=\"application/json\">";
+  const auto a = page.find(open) + open.size();
+  const nlohmann::json data = nlohmann::json::parse(page.substr(a, page.find("</script>", a) - a));
+  EXPECT_EQ(data["relocations"].size(), count);
+}
+
 }  // namespace
 }  // namespace strata::test

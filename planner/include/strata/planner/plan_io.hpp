@@ -9,7 +9,8 @@
 
 namespace strata {
 
-/// plan.json: "inputs", "segments" [{t0, t1, contacts (1-based), input, delta}], "summary".
+/// plan.json: "inputs", "segments" [{t0, t1, contacts (1-based), input, delta}], "relocations",
+/// "summary". A segment of a relocation also has "relocation": its index in "relocations" (0-based).
 /// With a trajectory, the summary also carries its FK error and sampled joint margin.
 /// On an atlas (Plan::chart_count > 1), and in a plan where a finger moves through the space
 /// chart (kSpaceChart = -1, space_chart.hpp), every segment also has "charts" (each finger's
