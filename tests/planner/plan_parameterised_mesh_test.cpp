@@ -21,6 +21,8 @@
 #include "strata/geometry/mesh_object.hpp"
 #include "physical_checks.hpp"
 #include "time_limit.hpp"
+#include "everyday_shapes.hpp"
+#include <unistd.h>
 #include "strata/planner/object_scaling.hpp"
 #include "strata/planner/plan_job.hpp"
 #include "strata/planner/planner.hpp"
@@ -39,14 +41,16 @@ struct MeshTask {
   Trajectory trajectory;
 };
 
-// chart: as `strata plan --chart` ("auto": a disk parameterisation on a closed genus-0 mesh, an
-// atlas on every other).
+// file: in the CGAL data set, or an absolute path. chart: as make_object's ("auto": a disk
+// parameterisation on a closed genus-0 mesh, an atlas on every other; "auto-atlas": what
+// `strata plan --chart auto` builds first, texture, radial, else an atlas).
 const MeshTask& mesh_task(const std::string& file, double angle_deg, const std::string& chart = "auto") {
   static std::map<std::string, std::unique_ptr<MeshTask>> cache;
   auto& slot = cache[file + "@" + std::to_string(angle_deg) + "@" + chart];
   if (!slot) {
     auto t = std::make_unique<MeshTask>();
-    t->object = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/" + file, chart));
+    const std::string path = file.front() == '/' ? file : std::string(STRATA_MESH_DIR) + "/" + file;
+    t->object = fit_to_egg(make_object(path, chart));
     t->request.angle = angle_deg * std::numbers::pi / 180;
     t->request.lift_height = default_lift_height(*t->object);
     t->request.time_limit = strata::test::test_time_limit();
@@ -279,6 +283,42 @@ TEST(PlanAtlas, Bunny00FullTurnThroughSpace) {
   EXPECT_GT(samples, 0);
   EXPECT_LT(worst, 1e-9 * diag);
   std::printf("bunny00.off 360 deg: %d space-chart flows, %d samples in the space chart\n", space_flows, samples);
+}
+
+// armadillo.off turns fully round too (it stopped at 38.5 %: a finger that could not lift off,
+// and IK with no branch inside the limits on the legs over the surface).
+TEST(PlanAtlas, ArmadilloFullTurn) { expect_planned("armadillo.off", 360, "atlas", "atlas of"); }
+
+// Everyday genus-0 shapes users bring (issue 11): a bottle (its radial chart), a bean (concave
+// on one side) and a box with rounded edges (both on their atlas) turn fully round, with the
+// chart `strata plan` picks. A box with sharper edges (superellipsoid exponent 0.2) does not:
+// docs/planner.md, "Known limitations".
+namespace {
+// The shape's OFF file in this process's scratch folder (removed at exit).
+std::string everyday_shape(const std::string& name, const strata::test::ShapeFunction& f) {
+  struct Scratch {
+    std::filesystem::path dir = std::filesystem::temp_directory_path() / ("strata-shapes-" + std::to_string(::getpid()));
+    ~Scratch() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  };
+  static const Scratch scratch;
+  std::filesystem::create_directories(scratch.dir);
+  const auto path = scratch.dir / (name + ".off");
+  if (!std::filesystem::exists(path)) strata::test::write_shape_off(path, f);
+  return path.string();
+}
+}  // namespace
+
+TEST(PlanEveryday, BottleFullTurn) {
+  expect_planned(everyday_shape("bottle", strata::test::bottle()), 360, "auto-atlas", "chart radial");
+}
+TEST(PlanEveryday, BeanFullTurn) {
+  expect_planned(everyday_shape("bean", strata::test::bean()), 360, "auto-atlas", "atlas of");
+}
+TEST(PlanEveryday, RoundedBoxFullTurn) {
+  expect_planned(everyday_shape("rounded_box", strata::test::rounded_box(0.35)), 360, "auto-atlas", "atlas of");
 }
 
 // The relabelling check covers the space chart: a finger whose space coordinates are off by 1 %
