@@ -7,9 +7,12 @@
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
+#include <CGAL/box_intersection_d.h>
 #include <CGAL/boost/graph/iterator.h>
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <numeric>
 #include <sstream>
 
@@ -40,14 +43,16 @@ struct UnionFind {
   }
 };
 
-// Border, non-manifold and misoriented edges; the total edge count for Euler's formula.
-void count_edges(const TriangleMesh& mesh, MeshReport& r, std::size_t& edges) {
+// Border, non-manifold and misoriented edges; the total edge count for Euler's formula; `faces`
+// united across every edge (the components through edges).
+void count_edges(const TriangleMesh& mesh, MeshReport& r, std::size_t& edges, UnionFind& faces) {
   const std::vector<detail::EdgeSide> sides = detail::sorted_edge_sides(mesh.faces);
   edges = 0;
   detail::for_each_edge(sides, [&](std::size_t i, std::size_t j) {
     if (sides[i].lo == sides[i].hi) return true;  // collapsed corner of a combinatorially degenerate face
     const std::size_t n = j - i;
     ++edges;
+    for (std::size_t k = i + 1; k < j; ++k) faces.unite(sides[i].face, sides[k].face);
     if (n == 1) ++r.border_edges;
     else if (n > 2) ++r.non_manifold_edges;
     else if (sides[i].forward(mesh.faces) == sides[i + 1].forward(mesh.faces)) ++r.misoriented_edges;
@@ -115,6 +120,114 @@ SurfaceMesh to_surface_mesh(const TriangleMesh& mesh, bool oriented, std::vector
   return sm;
 }
 
+// The sign of orient3d(a, b, c, d), the side of d against the plane of a, b, c, when a plain double
+// evaluation certifies it: +1 or -1; 0 when it cannot (an exact predicate decides then). The bound
+// is Shewchuk's for orient3dfast ("Adaptive precision floating-point arithmetic and fast robust
+// geometric predicates", 1997: errboundA = (7 + 56 eps) eps times the permanent), plus 1e-300 for
+// products that underflow (coordinates are at most kMaxCoordinate = 1e18, so none overflows).
+int certain_orientation(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  const double adx = a.x() - d.x(), ady = a.y() - d.y(), adz = a.z() - d.z();
+  const double bdx = b.x() - d.x(), bdy = b.y() - d.y(), bdz = b.z() - d.z();
+  const double cdx = c.x() - d.x(), cdy = c.y() - d.y(), cdz = c.z() - d.z();
+  const double bdxcdy = bdx * cdy, cdxbdy = cdx * bdy;
+  const double cdxady = cdx * ady, adxcdy = adx * cdy;
+  const double adxbdy = adx * bdy, bdxady = bdx * ady;
+  const double det = adz * (bdxcdy - cdxbdy) + bdz * (cdxady - adxcdy) + cdz * (adxbdy - bdxady);
+  const double permanent = (std::abs(bdxcdy) + std::abs(cdxbdy)) * std::abs(adz) +
+                           (std::abs(cdxady) + std::abs(adxcdy)) * std::abs(bdz) +
+                           (std::abs(adxbdy) + std::abs(bdxady)) * std::abs(cdz);
+  constexpr double eps = 0x1p-53;
+  const double bound = (7.0 + 56.0 * eps) * eps * permanent + 1e-300;
+  if (det > bound) return 1;
+  if (-det > bound) return -1;
+  return 0;
+}
+
+using Triangle3 = std::array<Vec3, 3>;
+
+// Whether the n points q lie strictly on one side of the plane of t, certified.
+bool strictly_one_side(const Triangle3& t, const Vec3* q, int n) {
+  int side = 0;
+  for (int i = 0; i < n; ++i) {
+    const int s = certain_orientation(t[0], t[1], t[2], q[i]);
+    if (s == 0 || (side != 0 && s != side)) return false;
+    side = s;
+  }
+  return true;
+}
+
+Point cgal_point(const Vec3& p) { return Point(p.x(), p.y(), p.z()); }
+
+// What CGAL's self_intersections decides for two faces of a manifold, consistently oriented mesh
+// (Polygon_mesh_processing/internal do_faces_intersect, CGAL 5.5), both non-degenerate: faces
+// sharing an edge intersect iff the four points are coplanar and the two opposite vertices lie
+// strictly on the same side of the edge; faces sharing one vertex iff the opposite edge of either
+// meets the other face; other faces iff the triangles meet. A strictly separating plane (that of
+// either face, certified by certain_orientation) proves "no" at once; what it cannot prove is left
+// to CGAL's exact predicates, called as CGAL calls them, so the verdict is CGAL's either way.
+bool faces_intersect(const TriangleMesh& mesh, int f, int g) {
+  const auto &F = mesh.faces[f], &G = mesh.faces[g];
+  const Triangle3 A{mesh.vertices[F[0]], mesh.vertices[F[1]], mesh.vertices[F[2]]};
+  const Triangle3 B{mesh.vertices[G[0]], mesh.vertices[G[1]], mesh.vertices[G[2]]};
+  int shared = 0, fi[3], gj[3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (F[i] == G[j]) fi[shared] = i, gj[shared] = j, ++shared;
+  if (shared >= 2) {  // (three: the same vertices; then the opposite vertices coincide)
+    const Vec3 &x = A[fi[0]], &y = A[fi[1]], &a = A[3 - fi[0] - fi[1]], &b = B[3 - gj[0] - gj[1]];
+    if (certain_orientation(x, y, a, b) != 0) return false;
+    const Point px = cgal_point(x), py = cgal_point(y), pa = cgal_point(a), pb = cgal_point(b);
+    return CGAL::coplanar(px, py, pa, pb) && CGAL::coplanar_orientation(px, py, pa, pb) == CGAL::POSITIVE;
+  }
+  if (shared == 1) {
+    const int i = fi[0], j = gj[0];
+    const Vec3 a2[2] = {A[(i + 1) % 3], A[(i + 2) % 3]}, b2[2] = {B[(j + 1) % 3], B[(j + 2) % 3]};
+    if (strictly_one_side(A, b2, 2) || strictly_one_side(B, a2, 2)) return false;
+    const Kernel::Triangle_3 ta(cgal_point(A[0]), cgal_point(A[1]), cgal_point(A[2]));
+    const Kernel::Triangle_3 tb(cgal_point(B[0]), cgal_point(B[1]), cgal_point(B[2]));
+    return CGAL::do_intersect(ta, Kernel::Segment_3(cgal_point(b2[0]), cgal_point(b2[1]))) ||
+           CGAL::do_intersect(tb, Kernel::Segment_3(cgal_point(a2[0]), cgal_point(a2[1])));
+  }
+  if (strictly_one_side(A, B.data(), 3) || strictly_one_side(B, A.data(), 3)) return false;
+  const Kernel::Triangle_3 ta(cgal_point(A[0]), cgal_point(A[1]), cgal_point(A[2]));
+  const Kernel::Triangle_3 tb(cgal_point(B[0]), cgal_point(B[1]), cgal_point(B[2]));
+  return CGAL::do_intersect(ta, tb);
+}
+
+// CGAL's self_intersections on a manifold, consistently oriented mesh without repeated vertices in
+// a face, without building a Surface_mesh: the same face boxes and the same box intersection
+// (box_self_intersection_d, cutoff 2000), each degenerate face paired with itself as CGAL pairs it
+// (and given no box), each candidate pair decided by faces_intersect. Same pairs as CGAL's.
+void self_intersections_oriented(const TriangleMesh& mesh, const std::vector<char>& degenerate, MeshReport& r) {
+  using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, int, CGAL::Box_intersection_d::ID_FROM_BOX_ADDRESS>;
+  std::vector<Box> boxes;
+  boxes.reserve(mesh.faces.size());
+  std::vector<int>& listed = r.self_intersecting_faces;
+  for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f) {
+    if (degenerate[f]) {
+      ++r.self_intersecting_pairs;
+      listed.push_back(f);
+      continue;
+    }
+    CGAL::Bbox_3 box;
+    for (int v : mesh.faces[f]) box += cgal_point(mesh.vertices[v]).bbox();
+    boxes.emplace_back(box, f);
+  }
+  std::vector<const Box*> pointers;
+  pointers.reserve(boxes.size());
+  for (const Box& b : boxes) pointers.push_back(&b);
+  CGAL::box_self_intersection_d<CGAL::Sequential_tag>(
+      pointers.begin(), pointers.end(),
+      [&](const Box* b, const Box* c) {
+        if (!faces_intersect(mesh, b->info(), c->info())) return;
+        ++r.self_intersecting_pairs;
+        listed.push_back(b->info()), listed.push_back(c->info());
+      },
+      std::ptrdiff_t(2000));
+  std::sort(listed.begin(), listed.end());
+  listed.erase(std::unique(listed.begin(), listed.end()), listed.end());
+}
+
 }  // namespace
 
 MeshReport validate_mesh(const TriangleMesh& mesh) {
@@ -145,23 +258,37 @@ MeshReport validate_mesh(const TriangleMesh& mesh) {
   r.vertices = std::count(used.begin(), used.end(), 1);
 
   std::size_t edges = 0;
-  count_edges(mesh, r, edges);
+  UnionFind joined(mesh.faces.size());
+  count_edges(mesh, r, edges, joined);
   r.non_manifold_vertices = count_non_manifold_vertices(mesh);
 
-  for (const auto& f : mesh.faces) {
+  std::vector<char> degenerate(mesh.faces.size(), 0);
+  for (std::size_t i = 0; i < mesh.faces.size(); ++i) {
+    const auto& f = mesh.faces[i];
     const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
     if (CGAL::collinear(Point(a.x(), a.y(), a.z()), Point(b.x(), b.y(), b.z()), Point(c.x(), c.y(), c.z())))
-      ++r.degenerate_faces;
+      degenerate[i] = 1, ++r.degenerate_faces;
   }
 
-  std::vector<int> kept;
   const bool oriented = r.manifold() && r.misoriented_edges == 0;
-  SurfaceMesh sm = to_surface_mesh(mesh, oriented, kept);
-  {
-    auto component = sm.add_property_map<SurfaceMesh::Face_index, std::size_t>("f:component", 0).first;
-    r.components = PMP::connected_components(sm, component);
-  }
-  {
+  const bool repeated = std::any_of(mesh.faces.begin(), mesh.faces.end(),
+                                    [](const auto& f) { return f[0] == f[1] || f[1] == f[2] || f[2] == f[0]; });
+  if (oriented && !repeated) {
+    // The soup is CGAL's Surface_mesh as it stands (every face kept, halfedges opposite exactly
+    // where two faces share an edge), so components are the faces joined across edges and the
+    // self-intersections CGAL's verdicts on its own box pairs (self_intersections_oriented), both
+    // without building the Surface_mesh: on armadillo that mesh, CGAL's pair tests and their
+    // interval filters were ~70 % of validation.
+    for (int f = 0; f < static_cast<int>(mesh.faces.size()); ++f)
+      if (joined.find(f) == f) ++r.components;
+    self_intersections_oriented(mesh, degenerate, r);
+  } else {
+    std::vector<int> kept;
+    SurfaceMesh sm = to_surface_mesh(mesh, oriented, kept);
+    {
+      auto component = sm.add_property_map<SurfaceMesh::Face_index, std::size_t>("f:component", 0).first;
+      r.components = PMP::connected_components(sm, component);
+    }
     std::vector<std::pair<SurfaceMesh::Face_index, SurfaceMesh::Face_index>> pairs;
     PMP::self_intersections<CGAL::Parallel_if_available_tag>(faces(sm), sm, std::back_inserter(pairs));
     r.self_intersecting_pairs = pairs.size();
