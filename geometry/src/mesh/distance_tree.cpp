@@ -126,29 +126,53 @@ struct TreeVertices {
   }
 };
 
-// The node's frame: its principal axes or the world's, whichever gives the smaller box. It is a
-// candidate for the shared frame of a wide node (fit_wide_node fits the stored boxes).
-NodeFrame fit_node(std::span<const Vec3> pts, double pad) {
-  // The world-axes box comes with the mean, in the same pass: the identity frame maps every point
-  // to itself exactly, so this is the box fit(pts, identity) finds, without another pass.
+// What a node's frame is chosen from: the count, mean and scatter (sum of (v - mean)(v - mean)^T,
+// six distinct entries) of its vertices, and their world-axes box. A leaf's are summed from its
+// points; an inner node's are merged from its two children's in O(1) (Chan, Golub and LeVeque's
+// pairwise update, as stable as the two-pass sums it replaces), so that the frames cost O(n) point
+// visits in all instead of the mean and covariance passes over every node's vertices (O(n log n)).
+struct Moments {
+  double n = 0;
   Vec3 mean = Vec3::Zero();
-  Extent world;
-  for (const auto& v : pts) mean += v, world.add(v);
-  mean /= static_cast<double>(pts.size());
-  // The covariance's six distinct sums in scalars, each the same products added in the same order
-  // as Eigen's cov += d d^T, which went through a temporary matrix on the stack (store-forwarding
-  // stalls: half of fit_node's time on armadillo). The solver reads only the lower triangle.
   double xx = 0, yx = 0, zx = 0, yy = 0, zy = 0, zz = 0;
+  Extent world;
+};
+
+Moments moments_of(std::span<const Vec3> pts) {
+  Moments m;
+  for (const auto& v : pts) m.mean += v, m.world.add(v);
+  m.n = static_cast<double>(pts.size());
+  m.mean /= m.n;
   for (const auto& v : pts) {
-    const Vec3 d = v - mean;
-    xx += d.x() * d.x(), yx += d.y() * d.x(), zx += d.z() * d.x();
-    yy += d.y() * d.y(), zy += d.z() * d.y(), zz += d.z() * d.z();
+    const Vec3 d = v - m.mean;
+    m.xx += d.x() * d.x(), m.yx += d.y() * d.x(), m.zx += d.z() * d.x();
+    m.yy += d.y() * d.y(), m.zy += d.z() * d.y(), m.zz += d.z() * d.z();
   }
+  return m;
+}
+
+Moments merged(const Moments& a, const Moments& b) {
+  Moments m;
+  m.n = a.n + b.n;
+  const Vec3 d = b.mean - a.mean;
+  m.mean = a.mean + d * (b.n / m.n);
+  const double w = a.n * b.n / m.n;
+  m.xx = a.xx + b.xx + w * d.x() * d.x(), m.yx = a.yx + b.yx + w * d.y() * d.x();
+  m.zx = a.zx + b.zx + w * d.z() * d.x(), m.yy = a.yy + b.yy + w * d.y() * d.y();
+  m.zy = a.zy + b.zy + w * d.z() * d.y(), m.zz = a.zz + b.zz + w * d.z() * d.z();
+  m.world.lo = a.world.lo.cwiseMin(b.world.lo), m.world.hi = a.world.hi.cwiseMax(b.world.hi);
+  return m;
+}
+
+// The node's frame: its principal axes (from its moments) or the world's, whichever gives the
+// smaller box; one pass over its vertices fits the principal box. It is a candidate for the shared
+// frame of a wide node (fit_wide_node fits the stored boxes).
+NodeFrame fit_node(std::span<const Vec3> pts, const Moments& m, double pad) {
   Eigen::Matrix3d cov;
-  cov << xx, yx, zx, yx, yy, zy, zx, zy, zz;
+  cov << m.xx, m.yx, m.zx, m.yx, m.yy, m.zy, m.zx, m.zy, m.zz;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
-  Vec3 half = world.half(pad);
+  Vec3 half = m.world.half(pad);  // the identity frame's box: the world box, exactly
   double volume = half.prod();
   if (eig.info() == Eigen::Success) {
     Eigen::Matrix3d principal = eig.eigenvectors().transpose();
@@ -350,9 +374,19 @@ DistanceTree build_distance_tree(const std::vector<std::array<Vec3, 3>>& tri, vo
   }
   if (bin.order.size() != nf) throw Error("Embree: the closest-point hierarchy lost faces (rtcBuildBVH)");
   const TreeVertices vertices(tri, bin.order, origin);
+  // Children come after their parent in bin.nodes, so one backward sweep merges every inner
+  // node's moments from its children's; the leaves' are summed first, in parallel.
+  std::vector<Moments> moments(bin.nodes.size());
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bin.nodes.size(), 256), [&](const auto& r) {
+    for (std::size_t i = r.begin(); i != r.end(); ++i)
+      if (bin.nodes[i].child < 0) moments[i] = moments_of(vertices.of(bin.nodes[i]));
+  });
+  for (std::size_t i = bin.nodes.size(); i-- > 0;)
+    if (const int c = bin.nodes[i].child; c >= 0) moments[i] = merged(moments[c], moments[c + 1]);
   std::vector<NodeFrame> node_frames(bin.nodes.size());
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bin.nodes.size(), 16), [&](const auto& r) {
-    for (std::size_t i = r.begin(); i != r.end(); ++i) node_frames[i] = fit_node(vertices.of(bin.nodes[i]), pad);
+    for (std::size_t i = r.begin(); i != r.end(); ++i)
+      node_frames[i] = fit_node(vertices.of(bin.nodes[i]), moments[i], pad);
   });
   DistanceTree tree;
   tree.origin = origin;
