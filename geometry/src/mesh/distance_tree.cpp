@@ -170,12 +170,29 @@ Moments merged(const Moments& a, const Moments& b) {
 NodeFrame fit_node(std::span<const Vec3> pts, const Moments& m, double pad) {
   Eigen::Matrix3d cov;
   cov << m.xx, m.yx, m.zx, m.yx, m.yy, m.zy, m.zx, m.zy, m.zz;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
   Vec3 half = m.world.half(pad);  // the identity frame's box: the world box, exactly
   double volume = half.prod();
-  if (eig.info() == Eigen::Success) {
-    Eigen::Matrix3d principal = eig.eigenvectors().transpose();
+  // The closed-form 3x3 solver (the iterative one was most of fit_node once the moments were
+  // merged), its first two axes made orthonormal by Gram-Schmidt and the third their cross
+  // product: the queries' bounds need an orthonormal frame (to 1e-6 in float), not exact
+  // eigenvectors. If the two are (nearly) parallel, the iterative solver decides as before.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(cov);
+  Eigen::Matrix3d principal = eig.eigenvectors().transpose();
+  bool ok = eig.info() == Eigen::Success && principal.allFinite();
+  if (ok) {
+    const Vec3 v0 = principal.row(0).transpose(), v1 = principal.row(1).transpose();
+    const Vec3 r0 = v0.normalized(), r1 = v1 - v1.dot(r0) * r0;
+    ok = std::abs(v0.norm() - 1) < 1e-6 && r1.norm() > 0.5;
+    if (ok) principal.row(0) = r0.transpose(), principal.row(1) = r1.normalized().transpose();
+  }
+  if (!ok) {
+    eig.compute(cov);
+    ok = eig.info() == Eigen::Success;
+    principal = eig.eigenvectors().transpose();
+  }
+  if (ok) {
     principal.row(2) = principal.row(0).cross(principal.row(1));
     Vec3 h2;
     const double v2 = fit(pts, principal, pad, h2);
@@ -239,12 +256,36 @@ void fit_wide_node(WideNode& node, const std::vector<int>& kids, int parent, con
   frames.push_back(kWorld);
   // fill_lanes rewrites every box and the frame, so one trial node serves all frames and is copied
   // only when it wins (copying ~320 bytes per frame was a few per cent of the build).
+  // Large lanes are ranked on every stride-th vertex (at least kSample of them per lane: the lanes
+  // are contiguous in tree order, so a stride samples the whole lane) and only the winner is
+  // fitted to all of them; fitting up to ten frames to every vertex of a node was a quarter of the
+  // projector's build. The boxes stay exact fits of their vertices; only the choice of frame is
+  // estimated, so queries' answers cannot change.
+  constexpr std::size_t kSample = 96;
+  std::size_t most = 0;
+  for (const auto& l : lanes) most = std::max(most, l.size());
   WideNode trial = node;
   double best_volume = std::numeric_limits<double>::infinity();
-  for (const float* f : frames) {
-    const double v = fill_lanes(trial, f, lanes, fitting.pad);
-    if (v < best_volume) best_volume = v, node = trial;
+  if (most < 4 * kSample) {
+    for (const float* f : frames) {
+      const double v = fill_lanes(trial, f, lanes, fitting.pad);
+      if (v < best_volume) best_volume = v, node = trial;
+    }
+    return;
   }
+  std::vector<std::vector<Vec3>> sampled(lanes.size());
+  std::vector<std::span<const Vec3>> sample_lanes;
+  for (std::size_t k = 0; k < lanes.size(); ++k) {
+    const std::size_t stride = std::max<std::size_t>(1, lanes[k].size() / kSample);
+    for (std::size_t i = 0; i < lanes[k].size(); i += stride) sampled[k].push_back(lanes[k][i]);
+    sample_lanes.emplace_back(sampled[k]);
+  }
+  const float* best = frames.front();
+  for (const float* f : frames) {
+    const double v = fill_lanes(trial, f, sample_lanes, fitting.pad);
+    if (v < best_volume) best_volume = v, best = f;
+  }
+  fill_lanes(node, best, lanes, fitting.pad);
 }
 
 // What a wide node is made of: the binary node it collapses and the binary nodes of its lanes.
