@@ -386,6 +386,9 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
     // The tip centre keeps half the lift height (plus its radius) from the object on the chart
     // legs; the lift and put-down (the first and last nz targets) leave and reach the surface.
     const int legs_end = static_cast<int>(tips.size()) - nz;
+    // The supporting planes of one sample's check certify most of the next one's links on a
+    // convex object (FingerPlanes): the same verdicts with fewer distance queries.
+    FingerPlanes planes;
     auto accept = [&](int k, const JointVec& q_prev, const JointVec& q_new) {
       const bool leg = k >= nz - 1 && k < legs_end;
       // Near the old and the new contact their tangent balls certify the links cheaply.
@@ -401,7 +404,7 @@ RelocationPath path_at_height(const PlannerContext& ctx, int finger, const Pose&
       // h/2, plus 5 % of h for the curve of the lifted path between two samples (the margin from
       // moved[] covers their chord).
       rule.tip_gap = leg ? 0.55 * ctx.request.lift_height : -1.0;
-      if (!ctx.clears_object(finger, pose, q_new, rule, ball)) return false;
+      if (!ctx.clears_object(finger, pose, q_new, rule, ball, &planes)) return false;
       if (others == nullptr) return true;
       for (int j = 0; j < ctx.fingers; ++j)
         if (j != finger && !ctx.clears_finger(finger, q_new, j, (*others)[static_cast<std::size_t>(j)], motion))
