@@ -182,9 +182,15 @@ void write_states_gnuplot(const Trajectory& traj, const std::string& directory, 
       put(line, s.t);
       for (int c = 0; c < 3; ++c) line += ' ', put(line, s.phi[c]);
       for (int c = 0; c < 3; ++c) line += ' ', put(line, s.p[c]);
-      line += ' ', put(line, s.fingers.empty() ? 0.0 : s.fingers[0].u);
-      line += ' ', put(line, s.fingers.empty() ? 0.0 : s.fingers[0].v);
-      line += ' ', put(line, s.fingers.empty() ? 0.0 : s.fingers[0].z);
+      if (!s.fingers.empty() && s.fingers[0].chart == kSpaceChart) {
+        // Finger 1 moves through space: its u, v, z are a position, not surface coordinates,
+        // so the curves have a gap there (gnuplot leaves NaN out).
+        line += " NaN NaN NaN";
+      } else {
+        line += ' ', put(line, s.fingers.empty() ? 0.0 : s.fingers[0].u);
+        line += ' ', put(line, s.fingers.empty() ? 0.0 : s.fingers[0].v);
+        line += ' ', put(line, s.fingers.empty() ? 0.0 : s.fingers[0].z);
+      }
       for (const FingerSample& f : s.fingers) line += f.contact ? " 1" : " 0";
       dat << line << '\n';
     }

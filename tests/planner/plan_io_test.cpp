@@ -77,6 +77,15 @@ TEST(PlanIo, SpaceChartLabelsAreWrittenOnOneChartObjects) {
   EXPECT_EQ(last.substr(last.size() - 9), ",-1,0,0,0");
   // A copy keeps the flag.
   EXPECT_TRUE(Trajectory(tr).space_chart);
+  // states.png leaves finger 1's u, v, z out while it is in the space chart (the last row here).
+  const auto dir = std::filesystem::path(STRATA_BINARY_DIR) / "planner-plot-space-test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  write_states_gnuplot(tr, dir.string(), "fig4.png", 10);
+  std::ifstream dat(dir / "states.dat");
+  std::string row, previous;
+  while (std::getline(dat, row)) previous.swap(row);
+  EXPECT_NE(previous.find(" NaN NaN NaN "), std::string::npos) << previous;
 }
 
 TEST(PlanIo, CoordinateNames) {

@@ -28,7 +28,8 @@ void write_trajectory_csv(std::ostream& out, const Trajectory& trajectory);
 /// directory/<png_name> (phi_x, phi_y, phi_z, p_x, p_y, p_z, u_1, v_1, z_1 and every finger's
 /// contact state against time) when run in that directory; the command line runs gnuplot on it.
 /// u and v are labelled by `chart`: radians on the analytic surfaces' angular charts, chart units
-/// otherwise (none given: radians). `stride` thins the samples (>= 1).
+/// otherwise (none given: radians). `stride` thins the samples (>= 1). While finger 1 moves
+/// through the space chart its u_1, v_1, z_1 are written as NaN (a gap in the curves).
 void write_states_gnuplot(const Trajectory& trajectory, const std::string& directory,
                           const std::string& png_name = "states.png", int stride = 10,
                           const ChartDomain* chart = nullptr);
