@@ -11,6 +11,7 @@
 #include <optional>
 #include <sstream>
 
+#include <tbb/collaborative_call_once.h>
 #include <tbb/parallel_invoke.h>
 
 #include "internal/edge_sides.hpp"
@@ -111,7 +112,11 @@ struct MeshObject::Impl {
   // Only reach() needs it (planning, not projecting): computed on first use.
   mutable Reach closest_reach;
   mutable std::once_flag reach_once;
-  mutable std::once_flag shell_once;
+  // Collaborative: the shell is built in parallel (its per-face thickness), usually on the first
+  // lift inside someone's parallel loop (the planner's candidate sampling, `strata lift`'s
+  // chunks). With std::call_once the other threads blocked on the flag and the build ran on one
+  // thread (perf on bunny00's plan: every hull test on one thread); here they help build it.
+  mutable tbb::collaborative_once_flag shell_once;
   mutable std::unique_ptr<SmoothShell> shell;
 
   Impl(TriangleMesh mesh, const std::string& name, const MeshObjectOptions& o)
@@ -236,8 +241,8 @@ SurfaceCoords MeshObject::convert(const SurfaceCoords& coords, int to) const {
 }
 
 const SmoothShell& MeshObject::smooth_shell() const {
-  std::call_once(impl_->shell_once,
-                 [this] { impl_->shell = std::make_unique<SmoothShell>(impl_->projector.mesh()); });
+  tbb::collaborative_call_once(impl_->shell_once,
+                               [this] { impl_->shell = std::make_unique<SmoothShell>(impl_->projector.mesh()); });
   return *impl_->shell;
 }
 

@@ -31,7 +31,7 @@ struct PlanRequest {
   // Timing (step 5): each flow's duration = max(min_segment_duration, peak_rate * |delta| / speed).
   TimeScaling time_scaling = TimeScaling::quintic;  ///< rest-to-rest law of every flow
   double angular_speed = 2.0;         ///< peak speed of phi flows (rad/s)
-  double linear_speed = 1.0;          ///< peak speed of p and z flows (length units/s)
+  double linear_speed = 1.0;          ///< peak speed of p and z flows, and of every flow in the space chart (length units/s)
   double chart_speed = 2.0;           ///< peak speed of u and v flows (chart units/s)
   double min_segment_duration = 0.05; ///< shortest flow (s)
   double dt = 1e-3;                   ///< sampling period of the realised trajectory (s)
