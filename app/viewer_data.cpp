@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "strata/geometry/error.hpp"
@@ -242,6 +243,7 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
 
   // Each relocation's span in kept samples and, with the object at hand, the orthogonal
   // projection of the free fingertip on the surface (Fig. 3).
+  const std::optional<SpaceChart> space = object ? std::optional<SpaceChart>(*object) : std::nullopt;
   for (json& r : relocations) {
     const double t0 = r["t0"], t1 = r["t1"];
     std::size_t i0 = 0, i1 = 0;
@@ -262,7 +264,7 @@ RunScene load_run_scene(const fs::path& dir, const Object* object, std::size_t m
         const Vec3 uvz(row[fc[i].u], row[fc[i].v], row[fc[i].z]);
         // In the space chart (u, v, z) place the fingertip itself; its foot is its closest point.
         const Vec3 foot = chart == kSpaceChart
-                              ? object->project(space_chart_origin(*object) + uvz, ProjectionMode::closest).point
+                              ? object->project(space->point(uvz), ProjectionMode::closest).point
                               : object->lift({uvz.x(), uvz.y(), 0, chart}, ProjectionMode::smooth).surface_point;
         Eigen::Matrix3d R;
         for (int c = 0; c < 9; ++c) R(c / 3, c % 3) = row[cr[c]];

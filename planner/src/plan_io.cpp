@@ -136,7 +136,7 @@ std::string trajectory_csv_header(int fingers, bool charts) {
 }
 
 void write_trajectory_csv(std::ostream& out, const Trajectory& traj) {
-  const bool charts = traj.chart_count > 1 || traj.space_chart;
+  const bool charts = traj.chart_count > 1 || uses_space_chart(traj);
   out << trajectory_csv_header(traj.fingers, charts) << '\n';
   std::string line;
   for (const TrajectorySample& s : traj.samples) {

@@ -56,7 +56,6 @@ void Trajectory::allocate(std::size_t count, int n) {
 Trajectory::Trajectory(const Trajectory& o)
     : fingers(o.fingers),
       chart_count(o.chart_count),
-      space_chart(o.space_chart),
       dt(o.dt),
       samples(o.samples),
       finger_samples(o.finger_samples),
@@ -118,10 +117,9 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
   traj.allocate(times.size(), n);  // one contiguous block for every sample's fingers
 
   traj.chart_count = plan.chart_count;
-  traj.space_chart = uses_space_chart(plan);
   std::vector<ChartDomain> domains;
   for (int c = 0; c < object.chart_count(); ++c) domains.push_back(object.chart_domain(c));
-  const Vec3 space_origin = space_chart_origin(object);
+  const SpaceChart space(object);
   const std::size_t nseg = std::max<std::size_t>(1, plan.segments.size());
   // First sample of each segment (samples at a switch time belong to the segment that starts there).
   std::vector<std::size_t> first(nseg + 1, times.size());
@@ -197,7 +195,7 @@ Trajectory realise(const Plan& plan, const Object& object, const Hand& hand, dou
         if (!is_moving && !first_sample) {
           x_obj = material[fi];
         } else if (fs.chart == kSpaceChart) {
-          x_obj = space_origin + Vec3(fs.u, fs.v, fs.z);  // the fingertip centre itself
+          x_obj = space.point(Vec3(fs.u, fs.v, fs.z));  // the fingertip centre itself
         } else {
           if (fs.chart < 0 || fs.chart >= static_cast<int>(domains.size())) check_chart_id(object, fs.chart);
           const SurfaceCoords c = normalize_coords(domains[static_cast<std::size_t>(fs.chart)],

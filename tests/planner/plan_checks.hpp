@@ -82,7 +82,7 @@ inline InvariantMeasures check_plan_invariants(const Plan& p, const Trajectory& 
         // The fingertip centre: lifted by its radius in a surface chart, the point itself in the space chart.
         const double rho = hand.fingers[fi].tip_radius;
         auto centre = [&](const Eigen::VectorXd& y, int chart) -> Vec3 {
-          if (chart == kSpaceChart) return space_chart_origin(object) + Vec3(y[u], y[v], y[z]);
+          if (chart == kSpaceChart) return SpaceChart(object).point(Vec3(y[u], y[v], y[z]));
           return object.lift({y[u], y[v], y[z] + rho, chart}, ProjectionMode::smooth).point;
         };
         EXPECT_LT((centre(x, s.charts[fi]) - centre(next.x0, next.charts[fi])).norm(), 1e-9 * diag)

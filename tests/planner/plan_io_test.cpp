@@ -65,7 +65,6 @@ TEST(PlanIo, SpaceChartLabelsAreWrittenOnOneChartObjects) {
   EXPECT_EQ(j["segments"].back()["charts"][0].get<int>(), kSpaceChart);
   EXPECT_EQ(j["segments"][0]["charts"][0].get<int>(), 0);
   Trajectory tr = t.trajectory;
-  tr.space_chart = true;
   tr.samples.back().fingers[0].chart = kSpaceChart;
   std::ostringstream csv;
   write_trajectory_csv(csv, tr);
@@ -75,8 +74,10 @@ TEST(PlanIo, SpaceChartLabelsAreWrittenOnOneChartObjects) {
   EXPECT_NE(header.find(",chart_1,chart_2,chart_3,chart_4"), std::string::npos) << header;
   while (std::getline(in, line)) last = line;
   EXPECT_EQ(last.substr(last.size() - 9), ",-1,0,0,0");
-  // A copy keeps the flag.
-  EXPECT_TRUE(Trajectory(tr).space_chart);
+  // A copy writes the same file (the chart columns included).
+  std::ostringstream copied;
+  write_trajectory_csv(copied, Trajectory(tr));
+  EXPECT_EQ(copied.str(), csv.str());
   // states.png leaves finger 1's u, v, z out while it is in the space chart (the last row here).
   const auto dir = std::filesystem::path(STRATA_BINARY_DIR) / "planner-plot-space-test";
   std::filesystem::remove_all(dir);

@@ -267,7 +267,7 @@ TEST(PlanAtlas, Bunny00FullTurnThroughSpace) {
   EXPECT_GT(space_flows, 0);
   // A fingertip in the space chart sits at o + (u, v, z) in the object frame (its joints' FK), in
   // every sample, away from the surface.
-  const Vec3 o = space_chart_origin(*t.object);
+  const SpaceChart space(*t.object);
   const double diag = t.object->bounds().diagonal();
   const Hand& hand = strata::test::test_hand();
   int samples = 0;
@@ -277,7 +277,7 @@ TEST(PlanAtlas, Bunny00FullTurnThroughSpace) {
       if (const FingerSample& f = s.fingers[i]; f.chart == kSpaceChart) {
         EXPECT_FALSE(f.contact);
         const Vec3 tip = s.R.transpose() * (fingertip(hand.fingers[i], f.q) - s.p);
-        worst = std::max(worst, (tip - (o + Vec3(f.u, f.v, f.z))).norm());
+        worst = std::max(worst, (tip - space.point(Vec3(f.u, f.v, f.z))).norm());
         ++samples;
       }
   EXPECT_GT(samples, 0);

@@ -16,23 +16,39 @@
 
 #include "strata/geometry/object.hpp"
 #include "strata/planner/plan.hpp"
+#include "strata/planner/trajectory.hpp"
 
 namespace strata {
 
 /// Chart id of the space chart in Segment::charts, FingerSample::chart and plan.json.
 inline constexpr int kSpaceChart = -1;
 
-/// The space chart's origin o for `object`: its bounds' low corner minus its diagonal on each axis.
-inline Vec3 space_chart_origin(const Object& object) {
-  const Box3 b = object.bounds();
-  return b.lo - Vec3::Constant(b.diagonal());
-}
+/// The space chart of `object`: the map between a fingertip centre's object-frame position and
+/// its (u, v, z) there. The origin o is the object's bounds' low corner minus its diagonal on each axis.
+class SpaceChart {
+ public:
+  explicit SpaceChart(const Object& object)
+      : origin_(object.bounds().lo - Vec3::Constant(object.bounds().diagonal())) {}
+  /// The fingertip centre (object frame) at space-chart coordinates uvz: o + uvz.
+  Vec3 point(const Vec3& uvz) const { return origin_ + uvz; }
+  /// The space-chart coordinates of fingertip centre p (object frame): p - o.
+  Vec3 coords(const Vec3& p) const { return p - origin_; }
+
+ private:
+  Vec3 origin_;
+};
 
 /// True if some segment of the plan has a finger in the space chart.
 inline bool uses_space_chart(const Plan& plan) {
   return std::any_of(plan.segments.begin(), plan.segments.end(), [](const Segment& s) {
     return std::find(s.charts.begin(), s.charts.end(), kSpaceChart) != s.charts.end();
   });
+}
+
+/// True if some sample of the trajectory has a finger in the space chart.
+inline bool uses_space_chart(const Trajectory& trajectory) {
+  return std::any_of(trajectory.finger_samples.begin(), trajectory.finger_samples.end(),
+                     [](const FingerSample& f) { return f.chart == kSpaceChart; });
 }
 
 }  // namespace strata

@@ -38,8 +38,6 @@ struct Trajectory {
   int fingers = 0;
   /// The object's charts (Plan::chart_count): with more than one, trajectory.csv has chart columns.
   int chart_count = 1;
-  /// Some finger moves in the space chart (space_chart.hpp): trajectory.csv has chart columns too.
-  bool space_chart = false;
   double dt = 0;
   std::vector<TrajectorySample> samples;  ///< t = 0, dt, 2 dt, ..., and the end time last
   std::vector<FingerSample> finger_samples;  ///< samples.size() x fingers; samples[k].fingers views row k
