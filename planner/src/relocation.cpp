@@ -95,11 +95,12 @@ void RelocationPhase::append_flows(int i, const RelocationChoice& choice, int id
   const std::vector<int> holding = all_but(ctx_.fingers, i);
   const double h = choice.path.height;
   const int zc = finger_coordinate(i, 2);
-  b_.add(zc, h, holding, -1, id, joints_at(i, ctx_.tip(i, contacts_[fi].uv, h, b_.charts[fi])));
+  const Vec3 top = ctx_.tip(i, contacts_[fi].uv, h, b_.charts[fi]);  // the fingertip at the top of the lift
+  b_.add(zc, h, holding, -1, id, joints_at(i, top));
   if (!choice.path.space.empty()) {
-    append_space_flows(i, choice, id);
+    append_space_flows(i, choice, id, holding, top);
   } else {
-    append_leg_flows(i, choice, id);
+    append_leg_flows(i, choice, id, holding);
   }
   std::vector<JointVec> q_down = b_.q;
   q_down[fi] = choice.path.q_end;
@@ -117,15 +118,13 @@ std::vector<JointVec> RelocationPhase::joints_at(int i, const Vec3& tip) const {
   return qs;
 }
 
-void RelocationPhase::append_space_flows(int i, const RelocationChoice& choice, int id) {
+void RelocationPhase::append_space_flows(int i, const RelocationChoice& choice, int id,
+                                         const std::vector<int>& holding, Vec3 at) {
   // At the top of the lift the fingertip's (u, v, z) are relabelled into the space chart (its
   // object-frame position less the chart's origin), moved one axis at a time through the
   // staircase's corners, and relabelled into the new contact's chart at the top of the descent.
-  const std::vector<int> holding = all_but(ctx_.fingers, i);
-  const Vec3 o = space_chart_origin(ctx_.object);
-  const double h = choice.path.height;
-  Vec3 at = ctx_.tip(i, contacts_[static_cast<std::size_t>(i)].uv, h, b_.charts[static_cast<std::size_t>(i)]);
-  b_.relabel(i, Vec3(at - o), kSpaceChart);
+  const SpaceChart space(ctx_.object);
+  b_.relabel(i, space.coords(at), kSpaceChart);
   for (const Vec3& corner : choice.path.space) {
     for (int axis = 0; axis < 3; ++axis)
       if (corner[axis] != at[axis]) {
@@ -134,13 +133,12 @@ void RelocationPhase::append_space_flows(int i, const RelocationChoice& choice, 
         b_.add(finger_coordinate(i, axis), d, holding, -1, id, joints_at(i, at));
       }
   }
-  b_.relabel(i, Vec3(choice.path.end_uv.x(), choice.path.end_uv.y(), h), choice.path.end_chart);
+  b_.relabel(i, Vec3(choice.path.end_uv.x(), choice.path.end_uv.y(), choice.path.height), choice.path.end_chart);
 }
 
-void RelocationPhase::append_leg_flows(int i, const RelocationChoice& choice, int id) {
+void RelocationPhase::append_leg_flows(int i, const RelocationChoice& choice, int id, const std::vector<int>& holding) {
   const std::size_t fi = static_cast<std::size_t>(i);
   const PlanRequest& r = ctx_.request;
-  const std::vector<int> holding = all_but(ctx_.fingers, i);
   const double h = choice.path.height;
   // A chart leg lasts long enough for the fingertip's peak speed to stay below kMaxFreeTipSpeed
   // at its stretch (longer only on charts that squeeze the surface), and is cut into several

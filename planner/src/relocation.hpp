@@ -47,9 +47,11 @@ class RelocationPhase {
   bool relocate(int i, int help);
   /// Appends the relocation's flows (lift, chart legs or space moves, put down) for finger i to the plan.
   void append_flows(int i, const RelocationChoice& choice, int id);
-  /// The moves at height h: the chart legs (one coordinate each), or the space chart's staircase.
-  void append_leg_flows(int i, const RelocationChoice& choice, int id);
-  void append_space_flows(int i, const RelocationChoice& choice, int id);
+  /// The moves at height h while the fingers `holding` hold the object: the chart legs (one
+  /// coordinate each), or the space chart's staircase from `at`, the fingertip at the top of the
+  /// lift (object frame).
+  void append_leg_flows(int i, const RelocationChoice& choice, int id, const std::vector<int>& holding);
+  void append_space_flows(int i, const RelocationChoice& choice, int id, const std::vector<int>& holding, Vec3 at);
   /// Every finger's joints, finger i's at the IK branch for fingertip centre `tip` (object frame)
   /// closest to its current joints.
   std::vector<JointVec> joints_at(int i, const Vec3& tip) const;
