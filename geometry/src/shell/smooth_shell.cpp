@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "internal/closest_point_triangle.hpp"
 #include "smooth_shell_detail.hpp"
 #include "strata/geometry/error.hpp"
 
@@ -244,8 +245,8 @@ void SmoothShell::Impl::outside(const Vec3& p) const {
   double nearest = std::numeric_limits<double>::infinity();
   const double d = bvh.nearest(p, [&](int f) {
     const auto& t = mesh.faces[f];
-    const double e = (p - smooth_detail::closest_on_triangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]],
-                                                             mesh.vertices[t[2]])).norm();
+    const double e = (p - detail::closest_point_on_triangle(p, mesh.vertices[t[0]], mesh.vertices[t[1]], mesh.vertices[t[2]]).point)
+                         .norm();
     if (e < nearest) nearest = e, nearest_face = f;
     return e;
   });
@@ -338,8 +339,8 @@ double SmoothShell::distance(const Vec3& p) const {
   require(p.allFinite(), "smooth shell distance: the point " + fmt_point(p) + " is not finite");
   return m.bvh.nearest(p, [&](int f) {
     const auto& t = m.mesh.faces[f];
-    return (p - smooth_detail::closest_on_triangle(p, m.mesh.vertices[t[0]], m.mesh.vertices[t[1]],
-                                                   m.mesh.vertices[t[2]])).norm();
+    return (p - detail::closest_point_on_triangle(p, m.mesh.vertices[t[0]], m.mesh.vertices[t[1]], m.mesh.vertices[t[2]]).point)
+        .norm();
   });
 }
 

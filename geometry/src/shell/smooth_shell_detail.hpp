@@ -59,9 +59,6 @@ FaceHit solve_face(const FaceFrame& f, const Vec3& p, double zmax);
 /// Real roots of c0 + c1 s + c2 s^2 + c3 s^3 in [-1, 1], ascending.
 std::vector<double> cubic_roots_unit(double c0, double c1, double c2, double c3);
 
-/// Closest point on triangle (a, b, c) to p (Ericson).
-Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
-
 /// True unless the convex hulls of the point sets are proven disjoint (boolean GJK;
 /// conservative: touching or unresolved cases count as intersecting).
 bool hulls_intersect(const std::array<Vec3, 6>& a, const std::array<Vec3, 6>& b, double eps);
