@@ -403,7 +403,8 @@ Plan plan_manipulation(const Object& object, const Hand& hand, const PlanRequest
       try {
         return plan_with(object, hand, request, source, true, work);
       } catch (const GoalNotReachable&) {
-        throw GoalNotReachable(first.what());
+        // The attempt that got furthest says best where the motion is blocked.
+        throw GoalNotReachable(work.furthest.message.empty() ? first.what() : work.furthest.message);
       }
     }
   };
