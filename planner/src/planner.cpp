@@ -260,7 +260,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
   };
   std::vector<Checkpoint> checkpoints;
   std::optional<Checkpoint> restored;  // the checkpoint whose phase runs next
-  int backtracks = 0;
+  int backtracks = 0, chain_phases = 0;
   // Relocating earlier (the keep-relocatable attempt only): the state before each of the last
   // kEarlySteps local steps. A finger stuck where its contact has drifted to the edge of its
   // workspace often cannot be relocated there (its lifted reach no longer joins the new contacts);
@@ -359,7 +359,26 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
       }
     }
     while (!checkpoints.empty() && checkpoints.back().retries >= detail::kMaxPhaseRetries) checkpoints.pop_back();
-    if (!ctx.keep_relocatable || checkpoints.empty() || backtracks >= detail::kMaxBacktracks) throw GoalNotReachable(stuck.message);
+    if (!ctx.keep_relocatable || checkpoints.empty() || backtracks >= detail::kMaxBacktracks) {
+      // The last resort, once backtracking is spent (the keep-relocatable attempt only): a phase
+      // that may move two helpers before the stuck finger (relocation.hpp). So every plan found
+      // without it stays as it was.
+      if (ctx.keep_relocatable && chain_phases < detail::kMaxChainPhases) {
+        ++chain_phases;
+        detail::RelocationPhase phase(ctx, plan, b, contacts, chk, detail::lookahead(r, b.pose(), f_max, remaining, detail::kLookahead),
+                                      step_index, nullptr, true);
+        const bool moved = phase.run();
+        min_eps = std::min(min_eps, phase.min_epsilon());
+        min_margin = std::min(min_margin, phase.min_margin());
+        if (moved) {
+          history.clear();
+          stalls = 0;
+          f = f_max;
+          continue;
+        }
+      }
+      throw GoalNotReachable(stuck.message);
+    }
     ++backtracks;
     Checkpoint cp = std::move(checkpoints.back());
     checkpoints.pop_back();

@@ -15,9 +15,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 RelocationPhase::RelocationPhase(const PlannerContext& ctx, Plan& plan, PlanBuilder& builder,
                                  std::vector<SurfaceSample>& contacts, const StepCheck& check, std::vector<Pose> ahead,
-                                 int step_index, const std::map<int, std::vector<int>>* banned)
+                                 int step_index, const std::map<int, std::vector<int>>* banned, bool chains)
     : ctx_(ctx), plan_(plan), b_(builder), contacts_(contacts), check_(check), ahead_(std::move(ahead)),
-      step_index_(step_index), failing_(static_cast<std::size_t>(ctx.fingers), false), banned_(banned) {
+      step_index_(step_index), failing_(static_cast<std::size_t>(ctx.fingers), false), banned_(banned),
+      chains_(chains) {
   for (const auto& fl : check_.failing) failing_[static_cast<std::size_t>(fl.second)] = true;
 }
 
@@ -40,17 +41,57 @@ bool RelocationPhase::run() {
         relocate(i, -1);
       }
   }
+  // With `chains` (the gait search's last resort), still stuck where no single move helps (the
+  // only removable finger cannot make the grasp without i force closure, the others cannot be
+  // lifted): a chain of two helpers, j making k removable, k making i removable, then i. Kept
+  // only if i moves.
+  for (const auto& fl : check_.failing) {
+    const int i = fl.second;
+    if (!chains_ || !failing_[static_cast<std::size_t>(i)] || removable(i)) continue;
+    for (int k = 0; k < n && failing_[static_cast<std::size_t>(i)]; ++k) {
+      if (k == i || removable(k)) continue;  // a removable k was tried as a single helper
+      for (int j = 0; j < n && failing_[static_cast<std::size_t>(i)]; ++j) {
+        if (j == i || j == k) continue;
+        const Undo undo = save();
+        if (relocate(j, k) && relocate(k, i) && relocate(i, -1)) {
+          relocated = true;
+        } else {
+          load(undo);
+        }
+      }
+    }
+  }
   return relocated;
 }
 
+std::vector<SurfaceSample> RelocationPhase::hold_without(int i) const {
+  std::vector<SurfaceSample> hold;
+  for (int j = 0; j < ctx_.fingers; ++j)
+    if (j != i) hold.push_back(contacts_[static_cast<std::size_t>(j)]);
+  return hold;
+}
+
+bool RelocationPhase::removable(int i) const {
+  return ctx_.epsilon(hold_without(i), ctx_.request.cone_edges) >= ctx_.request.min_epsilon;
+}
+
+RelocationPhase::Undo RelocationPhase::save() const {
+  return {b_.snapshot(), contacts_, failing_, chosen_.size(), min_epsilon_, min_margin_};
+}
+
+void RelocationPhase::load(const Undo& u) {
+  b_.restore(u.builder);
+  contacts_ = u.contacts;
+  failing_ = u.failing;
+  chosen_.resize(u.chosen);
+  min_epsilon_ = u.min_epsilon;
+  min_margin_ = u.min_margin;
+}
+
 bool RelocationPhase::relocate(int i, int help) {
-  const int n = ctx_.fingers;
   const std::size_t fi = static_cast<std::size_t>(i);
   const PlanRequest& r = ctx_.request;
-  // The grasp holding the object while finger i is away (pose independent).
-  std::vector<SurfaceSample> hold;
-  for (int j = 0; j < n; ++j)
-    if (j != i) hold.push_back(contacts_[static_cast<std::size_t>(j)]);
+  const std::vector<SurfaceSample> hold = hold_without(i);
   int room_here = 0;
   const int full = static_cast<int>(ahead_.size());
   if (help < 0 && !failing_[fi]) {

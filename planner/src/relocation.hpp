@@ -20,20 +20,26 @@ inline constexpr int kMaxPhaseRetries = 3;
 /// and how many such moves one planning attempt may make.
 inline constexpr std::size_t kEarlySteps = 2;
 inline constexpr int kMaxEarlyMoves = 24;
+/// The last resort once backtracking is spent (planner.cpp): how many phases with chains of two
+/// helpers one planning attempt may run.
+inline constexpr int kMaxChainPhases = 24;
 
 class RelocationPhase {
  public:
   /// A phase at the builder's current state, for the step that `check` found the fingers cannot
   /// follow; `ahead` are the poses the candidates' room is measured on.
   /// `banned`: per finger, candidates this phase must not choose (the gait search's backtracking).
+  /// `chains`: also try chains of two helpers (run()); the gait search's last resort.
   RelocationPhase(const PlannerContext& ctx, Plan& plan, PlanBuilder& builder, std::vector<SurfaceSample>& contacts,
                   const StepCheck& check, std::vector<Pose> ahead, int step_index,
-                  const std::map<int, std::vector<int>>* banned = nullptr);
+                  const std::map<int, std::vector<int>>* banned = nullptr, bool chains = false);
 
   /// The failing fingers first (earliest failure first), then the others; each is relocated only
   /// if the grasp holding the object without it is force closure, and (for the others) only if
   /// that gives it clearly more room. A failing finger whose hold grasp is not force closure is
-  /// helped: another finger first moves to make it so. True if any finger was relocated.
+  /// helped: another finger first moves to make it so, or (with `chains`, if no single move
+  /// does) a chain of two, kept only if the failing finger then moves. True if any finger was
+  /// relocated.
   bool run();
 
   /// Smallest Ferrari-Canny epsilon of the hold grasps and joint margin of the paths so far.
@@ -45,6 +51,20 @@ class RelocationPhase {
  private:
   /// Relocates finger i (helping finger `help` if >= 0); false if not possible or not useful.
   bool relocate(int i, int help);
+  /// The phase's state before a tentative chain of relocations, to go back to if it fails.
+  struct Undo {
+    PlanBuilder::Snapshot builder;
+    std::vector<SurfaceSample> contacts;
+    std::vector<bool> failing;
+    std::size_t chosen = 0;
+    double min_epsilon = 0, min_margin = 0;
+  };
+  Undo save() const;
+  /// The grasp holding the object while finger i is away (pose independent).
+  std::vector<SurfaceSample> hold_without(int i) const;
+  /// True if that grasp is force closure (finger i can be lifted).
+  bool removable(int i) const;
+  void load(const Undo& u);
   /// Appends the relocation's flows (lift, chart legs or space moves, put down) for finger i to the plan.
   void append_flows(int i, const RelocationChoice& choice, int id);
   /// The moves at height h while the fingers `holding` hold the object: the chart legs (one
@@ -65,6 +85,7 @@ class RelocationPhase {
   int step_index_;
   std::vector<bool> failing_;
   const std::map<int, std::vector<int>>* banned_;
+  bool chains_;
   std::vector<std::pair<int, int>> chosen_;
   double min_epsilon_ = std::numeric_limits<double>::infinity();
   double min_margin_ = std::numeric_limits<double>::infinity();

@@ -64,26 +64,6 @@ TEST(PlanErrors, UnreachableGoalAndUntouchableObject) {
   expect_error(PlanRequest{}, "cannot touch", moved);
 }
 
-// A goal out of reach is reported where the search got furthest, not where the greedy first
-// attempt stopped: on the peanut turned 720 degrees about x the first attempt stops after 35.8 %
-// of the motion, the searching one after 57.6 % (finger 1 cannot follow there).
-TEST(PlanErrors, UnreachableGoalIsReportedWhereTheSearchGotFurthest) {
-  const auto peanut = make_object("peanut");
-  PlanRequest r;
-  r.axis = Vec3::UnitX();
-  r.angle = 4 * std::numbers::pi;
-  try {
-    plan_manipulation(*peanut, test_hand(), r);
-    FAIL() << "the peanut turned 720 degrees about x was expected to be out of reach";
-  } catch (const Error& e) {
-    const std::string m = e.what();
-    const std::string head = "goal not reachable: after ";
-    ASSERT_EQ(m.rfind(head, 0), 0u) << m;
-    EXPECT_GT(std::stod(m.substr(head.size())), 50.0) << m;
-    EXPECT_NE(m.find("finger 1 (f1) cannot follow"), std::string::npos) << m;
-  }
-}
-
 // The wall-clock safety net: one line with the limit as given (not "0.001000"), no crash.
 TEST(PlanErrors, TimeLimitIsReported) {
   PlanRequest r;

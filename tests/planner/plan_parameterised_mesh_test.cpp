@@ -311,6 +311,27 @@ std::string everyday_shape(const std::string& name, const strata::test::ShapeFun
 }
 }  // namespace
 
+// A goal out of reach is reported where the search got furthest, not where the greedy first
+// attempt stopped: armadillo turned 720 degrees, the first attempt stops after 19.3 % of the
+// motion, the searching one after 74.7 % (finger 4 cannot follow there).
+TEST(PlanAtlas, ArmadilloTwoTurnsIsReportedWhereTheSearchGotFurthest) {
+  const auto object = fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/armadillo.off", "atlas"));
+  PlanRequest r;
+  r.angle = 4 * std::numbers::pi;
+  r.lift_height = default_lift_height(*object);
+  r.time_limit = strata::test::test_time_limit();
+  try {
+    plan_manipulation(*object, strata::test::test_hand(), r);
+    FAIL() << "armadillo turned 720 degrees was expected to be out of reach (it was not in December 2026)";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    const std::string head = "goal not reachable: after ";
+    ASSERT_EQ(m.rfind(head, 0), 0u) << m;
+    EXPECT_GT(std::stod(m.substr(head.size())), 50.0) << m;
+    EXPECT_NE(m.find(") cannot follow the next local step"), std::string::npos) << m;
+  }
+}
+
 TEST(PlanEveryday, BottleFullTurn) {
   expect_planned(everyday_shape("bottle", strata::test::bottle()), 360, "auto-atlas", "chart radial");
 }

@@ -58,6 +58,15 @@ std::vector<Case> cases() {
   PlanRequest sph720;
   sph720.angle = 4 * std::numbers::pi;  // about [1 1 1]
   c.push_back({"sphere720", "sphere", sph720, 10});
+  // The non-convex peanut twice round about x and y: both need the gait search's last resort,
+  // a chain of two helpers (docs/planner.md, "Gait search").
+  for (const int axis : {0, 1}) {
+    PlanRequest p720;
+    p720.axis = Vec3::Unit(axis);
+    p720.angle = 4 * std::numbers::pi;
+    // Long plans (343 s and 167 s of motion): every 50th sample keeps the check under a minute.
+    c.push_back({axis == 0 ? "peanut_x720" : "peanut_y720", "peanut", p720, 50});
+  }
   return c;
 }
 
