@@ -244,6 +244,13 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
   for (int i = 0; i < n; ++i)
     min_margin = std::min(min_margin, joint_margin(hand.fingers[static_cast<std::size_t>(i)], b.q[static_cast<std::size_t>(i)]));
 
+  // Runs a relocation phase; its smallest hold epsilon and path margin count for the plan's.
+  auto run_phase = [&](detail::RelocationPhase& phase) {
+    const bool moved = phase.run();
+    min_eps = std::min(min_eps, phase.min_epsilon());
+    min_margin = std::min(min_margin, phase.min_margin());
+    return moved;
+  };
   const std::vector<int> everyone = all_but(n, -1);
   int stalls = 0;
   bool any_motion = r.angle != 0 || r.translation.norm() > 0;
@@ -303,9 +310,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
       cp.motion = motion;
       detail::RelocationPhase phase(ctx, plan, b, contacts, chk, detail::lookahead(r, b.pose(), f_try, remaining, detail::kLookahead),
                                     step_index, &cp.banned);
-      relocated = phase.run();
-      min_eps = std::min(min_eps, phase.min_epsilon());
-      min_margin = std::min(min_margin, phase.min_margin());
+      relocated = run_phase(phase);
       if (relocated) {
         cp.first = phase.chosen().front();
         checkpoints.push_back(std::move(cp));
@@ -345,9 +350,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
         forced.failing = {{0, finger}};
         detail::RelocationPhase phase(ctx, plan, b, contacts, forced,
                                       detail::lookahead(r, b.pose(), f_max, remaining, detail::kLookahead), step_index);
-        moved = phase.run();
-        min_eps = std::min(min_eps, phase.min_epsilon());
-        min_margin = std::min(min_margin, phase.min_margin());
+        moved = run_phase(phase);
       }
       if (went_back) {
         // Checkpoints taken after that state belong to the motion it undid.
@@ -367,10 +370,7 @@ Plan plan_with(const Object& object, const Hand& hand, const PlanRequest& reques
         ++chain_phases;
         detail::RelocationPhase phase(ctx, plan, b, contacts, chk, detail::lookahead(r, b.pose(), f_max, remaining, detail::kLookahead),
                                       step_index, nullptr, true);
-        const bool moved = phase.run();
-        min_eps = std::min(min_eps, phase.min_epsilon());
-        min_margin = std::min(min_margin, phase.min_margin());
-        if (moved) {
+        if (run_phase(phase)) {
           history.clear();
           stalls = 0;
           f = f_max;

@@ -60,11 +60,11 @@ class RelocationPhase {
     double min_epsilon = 0, min_margin = 0;
   };
   Undo save() const;
+  void load(const Undo& u);
   /// The grasp holding the object while finger i is away (pose independent).
   std::vector<SurfaceSample> hold_without(int i) const;
-  /// True if that grasp is force closure (finger i can be lifted).
+  /// True if that grasp's epsilon reaches the request's minimum (finger i can be lifted).
   bool removable(int i) const;
-  void load(const Undo& u);
   /// Appends the relocation's flows (lift, chart legs or space moves, put down) for finger i to the plan.
   void append_flows(int i, const RelocationChoice& choice, int id);
   /// The moves at height h while the fingers `holding` hold the object: the chart legs (one
