@@ -74,7 +74,8 @@ bool planes_certify(const SupportPlanes& planes, const Vec3& a, const Vec3& b, d
 }
 
 SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Vec3& b, double threshold_a,
-                                   double threshold_b, double tolerance, const FreeBall& ball, SupportPlanes* planes) {
+                                   double threshold_b, double tolerance, const FreeBall& ball, SupportPlanes* planes,
+                                   DistanceBalls* balls) {
   require(tolerance > 0 && std::isfinite(tolerance), "segment_clearance: tolerance must be finite and > 0");
   SegmentClearance out;
   const double length = (b - a).norm();
@@ -97,6 +98,9 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
     if (given.count >= SupportPlanes::kMax) given.count = SupportPlanes::kMax - 1;
     given.add(ball.foot, ball.normal);
   }
+  // Distance balls (non-convex objects only): lower bounds before any query.
+  const bool use_balls = balls != nullptr && !object.convex();
+  const DistanceBalls known = use_balls ? *balls : DistanceBalls{};
   constexpr int kMaxNodes = 96;
   Node nodes[kMaxNodes];
   int count = 0;
@@ -107,8 +111,11 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
     Node& nd = nodes[k];
     if (!std::isnan(nd.d)) return true;
     const Vec3 p = point(nd.t);
-    nd.foot = seed >= 0 && !std::isnan(nodes[seed].d) ? object.project_near(p, nodes[seed].foot, ProjectionMode::closest)
-                                                      : object.project(p, ProjectionMode::closest);
+    const bool seeded = seed >= 0 && !std::isnan(nodes[seed].d);
+    const int near = seeded ? -1 : known.nearest(p);
+    nd.foot = seeded      ? object.project_near(p, nodes[seed].foot, ProjectionMode::closest)
+              : near >= 0 ? object.project_near(p, known.foot[static_cast<std::size_t>(near)], ProjectionMode::closest)
+                          : object.project(p, ProjectionMode::closest);
     nd.d = nd.foot.coords.z;
     ++out.evaluations;
     if (nd.d < out.distance) out.distance = nd.d, out.point = p;
@@ -136,6 +143,25 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
   };
   // The tangent planes at the evaluated ends and at the closest evaluated node (read only).
   auto finish = [&]() -> SegmentClearance {
+    if (use_balls) {
+      // Up to kMax evaluated nodes, spread along the segment (by t), then the earlier balls.
+      int evaluated[kMaxNodes];
+      int m = 0;
+      for (int k = 0; k < count; ++k)
+        if (!std::isnan(nodes[k].d)) evaluated[m++] = k;
+      if (m > 0) {
+        std::sort(evaluated, evaluated + m, [&](int x, int y) { return nodes[x].t < nodes[y].t; });
+        DistanceBalls next;
+        const int take = std::min(m, DistanceBalls::kMax);
+        for (int j = 0; j < take; ++j) {
+          const int k = evaluated[take > 1 ? j * (m - 1) / (take - 1) : 0];
+          next.add(point(nodes[k].t), nodes[k].foot);
+        }
+        for (int j = 0; j < known.count; ++j)
+          next.add(known.centre[static_cast<std::size_t>(j)], known.foot[static_cast<std::size_t>(j)]);
+        *balls = next;
+      }
+    }
     SupportPlanes* feet = use_planes ? planes : nullptr;
     if (feet == nullptr) return out;
     int closest = -1;
@@ -165,13 +191,21 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
       auto slack = [&](double t) { return ball.radius - (point(t) - ball.centre).norm() - threshold(t); };
       if (slack(t0) >= -tolerance && slack(t1) >= -tolerance) continue;
     }
-    // A point outside the bounding box is at least its distance to the box from the object.
+    // A point outside the bounding box is at least its distance to the box from the object, and
+    // one inside at most its depth in the box inside the object (a ball inside the object lies
+    // in the box): the signed distance to the box, 1-Lipschitz, bounds it from below.
     const Vec3 m = point(0.5 * (t0 + t1));
-    const double to_box = (m - m.cwiseMax(box.lo).cwiseMin(box.hi)).norm();
+    const double depth = std::min((m - box.lo).minCoeff(), (box.hi - m).minCoeff());
+    const double to_box = depth > 0 ? -depth : (m - m.cwiseMax(box.lo).cwiseMin(box.hi)).norm();
     if (to_box - 0.5 * span >= worst - tolerance) continue;
     // A plane certificate passes only intervals without a failing point, so skipping them
     // leaves the evaluations of all other intervals (points and seeds) and the verdict as they were.
     if (use_planes && planes_clear(iv.lo, iv.hi)) continue;
+    if (use_balls) {
+      // The test below with lower bounds where an end is not evaluated: it implies the exact one.
+      auto bound = [&](int k) { return std::isnan(nodes[k].d) ? known.lower_bound(point(nodes[k].t)) : nodes[k].d; };
+      if (0.5 * (bound(iv.lo) + bound(iv.hi) - span) >= worst - tolerance) continue;
+    }
     const bool fresh = std::isnan(nodes[iv.lo].d) || std::isnan(nodes[iv.hi].d);
     if (!evaluate(iv.lo, iv.hi) || !evaluate(iv.hi, iv.lo)) return finish();
     // Every point p of the interval has d(p) >= max(d0 - |p - p0|, d1 - |p - p1|) >= (d0 + d1 - span) / 2.
@@ -182,7 +216,9 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
     if (0.5 * span <= tolerance || count >= kMaxNodes || top + 2 > kMaxNodes) continue;
     const int mid = count++;
     nodes[mid].t = 0.5 * (t0 + t1);
-    if (!evaluate(mid, d0 <= d1 ? iv.lo : iv.hi)) return finish();
+    // With balls the midpoint waits for an interval ending there that nothing else certifies;
+    // [lo, mid], explored next, evaluates it first.
+    if (!use_balls && !evaluate(mid, d0 <= d1 ? iv.lo : iv.hi)) return finish();
     stack[top++] = {mid, iv.hi};
     stack[top++] = {iv.lo, mid};
   }
@@ -201,16 +237,30 @@ FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3
                                  const FingerLinks& links, const ClearanceRule& rule, double tolerance,
                                  const FreeBall& ball, FingerPlanes* planes) {
   FingerClearance out;
-  if (planes != nullptr && !object.convex()) planes = nullptr;
+  // Planes on convex objects, distance balls on the others.
+  FingerPlanes* balls = planes != nullptr && !object.convex() ? planes : nullptr;
+  if (balls != nullptr) planes = nullptr;
   const Vec3 tip = R.transpose() * (links.points[3] - p);
   if (rule.tip_gap >= 0) {
     // Plus its own move since the previous sample: the way there stays at >= tip_gap too.
     const double need = finger.tip_radius + rule.tip_gap + rule.moved[3];
-    if (planes == nullptr || !planes_certify(planes->part[3], tip, tip, need, need, tolerance)) {
-      const Projection foot = object.project(tip, ProjectionMode::closest);
+    const bool certified = planes != nullptr ? planes_certify(planes->part[3], tip, tip, need, need, tolerance)
+                           : balls != nullptr ? balls->balls[3].lower_bound(tip) >= need
+                                              : false;
+    if (!certified) {
+      DistanceBalls* known = balls != nullptr ? &balls->balls[3] : nullptr;
+      const int near = known != nullptr ? known->nearest(tip) : -1;
+      const Projection foot = near >= 0 ? object.project_near(tip, known->foot[static_cast<std::size_t>(near)], ProjectionMode::closest)
+                                        : object.project(tip, ProjectionMode::closest);
       const double d = foot.coords.z;
       ++out.evaluations;
       if (planes != nullptr) planes->part[3].count = 0, planes->part[3].add(foot.point, foot.normal);
+      if (known != nullptr) {
+        DistanceBalls next;
+        next.add(tip, foot);
+        for (int j = 0; j < known->count; ++j) next.add(known->centre[static_cast<std::size_t>(j)], known->foot[static_cast<std::size_t>(j)]);
+        *known = next;
+      }
       if (d < need - tolerance) return {false, 3, d, tip, out.evaluations};
     }
   }
@@ -230,7 +280,8 @@ FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3
       use.add(ball.foot, ball.normal);
       if (planes_certify(use, from, to, threshold(b), threshold(a), tolerance)) continue;
     }
-    const SegmentClearance c = segment_clearance(object, from, to, threshold(b), threshold(a), tolerance, ball, own);
+    const SegmentClearance c = segment_clearance(object, from, to, threshold(b), threshold(a), tolerance, ball, own,
+                                                 balls != nullptr ? &balls->balls[a] : nullptr);
     out.evaluations += c.evaluations;
     if (!c.clear) return {false, link, c.distance, c.point, out.evaluations};
   }

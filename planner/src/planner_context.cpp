@@ -255,8 +255,7 @@ bool PlannerContext::clears_object(int finger, const Pose& pose, const JointVec&
   const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
   // Without planes from earlier checks, a check still uses those of its own evaluations.
   FingerPlanes fresh;
-  if (convex_ && planes == nullptr) planes = &fresh;
-  if (!convex_) planes = nullptr;
+  if (planes == nullptr) planes = &fresh;
   const FingerClearance c =
       finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), rule, clearance_tolerance, ball, planes);
   collision_checks.fetch_add(1, std::memory_order_relaxed);

@@ -152,11 +152,13 @@ TEST(SupportPlanes, CrossingOfTwoPlanesIsChecked) {
 
 // finger_clearance with planes carried along a random walk of the joints gives the exact check's
 // verdict, failing link, distance and point at every step (with fewer distance queries), on
-// convex objects; on the peanut the planes are not used at all.
+// convex objects; on the non-convex peanut the same holds with distance balls instead of planes.
 TEST(FingerPlanes, CarriedPlanesKeepEveryVerdict) {
   const Hand& hand = test_hand();
   std::vector<Named> objects = convex_objects();
   objects.push_back({"peanut", std::make_shared<Peanut>()});
+  // A real mesh (exact distances, a non-convex shape): cow fitted to the egg's size, as the CLI does.
+  objects.push_back({"cow", std::shared_ptr<Object>(fit_to_egg(make_object(std::string(STRATA_MESH_DIR) + "/cow.off", "none")))});
   std::mt19937 rng(3);
   std::normal_distribution<double> N(0, 1);
   std::uniform_real_distribution<double> U(0, 1);
@@ -184,8 +186,13 @@ TEST(FingerPlanes, CarriedPlanesKeepEveryVerdict) {
             finger_clearance(*o, Vec3::Zero(), Mat3::Identity(), f, links, rule, tol, use_ball ? ball : FreeBall{});
         ASSERT_EQ(a.clear, b.clear) << name << " walk " << walk << " step " << k;
         ASSERT_EQ(a.link, b.link) << name << " walk " << walk << " step " << k;
-        if (!a.clear) {
+        if (!a.clear && o->convex()) {
           EXPECT_EQ(a.distance, b.distance);
+          EXPECT_EQ(a.point, b.point);
+        } else if (!a.clear) {
+          // The peanut's closest point is found numerically, from the seed project_near is given:
+          // the balls' seeds change the last bits of the failing distance, not the failing point.
+          EXPECT_NEAR(a.distance, b.distance, 1e-12 * o->bounds().diagonal());
           EXPECT_EQ(a.point, b.point);
         }
         EXPECT_LE(a.evaluations, b.evaluations);
@@ -198,7 +205,7 @@ TEST(FingerPlanes, CarriedPlanesKeepEveryVerdict) {
     if (o->convex())
       EXPECT_LT(with, without / 2) << name;
     else
-      EXPECT_EQ(with, without) << name;
+      EXPECT_LT(with, without) << name;  // distance balls (no planes on a non-convex object)
   }
 }
 

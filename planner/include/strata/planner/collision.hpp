@@ -5,7 +5,9 @@
 // on meshes exactly the distance and side tests of `strata project`). Along a segment they
 // are certified with the distance function's 1-Lipschitz bound |d(p) - d(q)| <= |p - q|, so a
 // segment is decided everywhere on it, not at sample points. Conventions: docs/planner.md.
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <limits>
 
 #include "strata/geometry/object.hpp"
@@ -71,6 +73,38 @@ inline constexpr double kPlaneMarginFraction = 1e-6;
 bool planes_certify(const SupportPlanes& planes, const Vec3& a, const Vec3& b, double threshold_a, double threshold_b,
                     double tolerance);
 
+/// Exact signed distances found by earlier checks, as balls (non-convex objects): the signed
+/// distance is 1-Lipschitz, so d(x) >= d(centre) - |x - centre| bounds it from below at every
+/// point, for good (the balls are in the object frame, where the object does not move). The
+/// feet seed project_near.
+struct DistanceBalls {
+  static constexpr int kMax = 8;
+  std::array<Vec3, kMax> centre{};
+  std::array<Projection, kMax> foot{};  ///< foot.coords.z: the signed distance at centre
+  int count = 0;
+  /// max_k (d_k - |x - centre_k|); -infinity without balls.
+  double lower_bound(const Vec3& x) const {
+    double lb = -std::numeric_limits<double>::infinity();
+    for (int k = 0; k < count; ++k)
+      lb = std::max(lb, foot[static_cast<std::size_t>(k)].coords.z - (x - centre[static_cast<std::size_t>(k)]).norm());
+    return lb;
+  }
+  /// The ball whose centre is nearest x, -1 without balls.
+  int nearest(const Vec3& x) const {
+    int best = -1;
+    double d = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < count; ++k)
+      if (const double e = (x - centre[static_cast<std::size_t>(k)]).squaredNorm(); e < d) d = e, best = k;
+    return best;
+  }
+  void add(const Vec3& c, const Projection& f) {
+    if (count >= kMax || !std::isfinite(f.coords.z)) return;
+    centre[static_cast<std::size_t>(count)] = c;
+    foot[static_cast<std::size_t>(count)] = f;
+    ++count;
+  }
+};
+
 /// Decides whether the segment [a, b] (object frame) stays at signed distance >= threshold from
 /// the object, to within tolerance (> 0): bisection on intervals, an interval of half-length l
 /// whose midpoint has distance d is certified when d - l >= threshold - tolerance. The threshold
@@ -85,9 +119,15 @@ bool planes_certify(const SupportPlanes& planes, const Vec3& a, const Vec3& b, d
 /// evaluated node (unchanged if nothing was evaluated). Same verdict as without planes: a
 /// certified interval holds no point the exact test fails, and every other interval is
 /// evaluated at the same points from the same seeds; fewer evaluations.
+/// `balls` (optional, used only if the object is not convex): distances known before the call.
+/// An interval whose ends' lower bounds (exact where evaluated) pass the test above needs no
+/// query, and a split's midpoint is evaluated only when an interval that ends there is not
+/// certified otherwise. Same verdict as without balls (the same intervals are explored, a
+/// certified one holds no point the exact test fails), fewer evaluations. On return `balls`
+/// holds up to kMax of the nodes evaluated (spread along the segment), then the earlier balls.
 SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Vec3& b, double threshold_a,
                                    double threshold_b, double tolerance, const FreeBall& ball = {},
-                                   SupportPlanes* planes = nullptr);
+                                   SupportPlanes* planes = nullptr, DistanceBalls* balls = nullptr);
 
 /// The same with one threshold along the whole segment.
 inline SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Vec3& b, double threshold,
@@ -127,13 +167,15 @@ ClearanceRule moved_between(const FingerLinks& before, const Vec3& p0, const Mat
 /// segment to within `tolerance` (segment_clearance).
 /// Supporting planes kept per finger between checks: [0..2] the links, [3] the fingertip.
 struct FingerPlanes {
-  std::array<SupportPlanes, 4> part{};
+  std::array<SupportPlanes, 4> part{};   ///< convex objects
+  std::array<DistanceBalls, 4> balls{};  ///< other objects
 };
 
-/// `planes` (optional, used only if object.convex()): each part is first tried with
-/// planes_certify on its own planes and the ball's tangent plane; where that fails it is decided
-/// by segment_clearance with them (the fingertip by one exact query), which renews its planes.
-/// Same verdict, link, distance and point as without planes; fewer evaluations.
+/// `planes` (optional): on a convex object each part is first tried with planes_certify on its
+/// own planes and the ball's tangent plane; where that fails it is decided by segment_clearance
+/// with them (the fingertip by one exact query), which renews its planes. On other objects each
+/// part's DistanceBalls serve the same way (the fingertip skips its query where their lower
+/// bound clears it). Same verdict and failing link as without planes; fewer evaluations.
 FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3& R, const Finger& finger,
                                  const FingerLinks& links, const ClearanceRule& rule, double tolerance,
                                  const FreeBall& ball = {}, FingerPlanes* planes = nullptr);
