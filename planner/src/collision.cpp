@@ -157,8 +157,7 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
           const int k = evaluated[take > 1 ? j * (m - 1) / (take - 1) : 0];
           next.add(point(nodes[k].t), nodes[k].foot);
         }
-        for (int j = 0; j < known.count; ++j)
-          next.add(known.centre[static_cast<std::size_t>(j)], known.foot[static_cast<std::size_t>(j)]);
+        next.append(known);
         *balls = next;
       }
     }
@@ -258,7 +257,7 @@ FingerClearance finger_clearance(const Object& object, const Vec3& p, const Mat3
       if (known != nullptr) {
         DistanceBalls next;
         next.add(tip, foot);
-        for (int j = 0; j < known->count; ++j) next.add(known->centre[static_cast<std::size_t>(j)], known->foot[static_cast<std::size_t>(j)]);
+        next.append(*known);
         *known = next;
       }
       if (d < need - tolerance) return {false, 3, d, tip, out.evaluations};

@@ -103,6 +103,10 @@ struct DistanceBalls {
     foot[static_cast<std::size_t>(count)] = f;
     ++count;
   }
+  /// Adds `older`'s balls after these, as long as there is room (newest first).
+  void append(const DistanceBalls& older) {
+    for (int k = 0; k < older.count; ++k) add(older.centre[static_cast<std::size_t>(k)], older.foot[static_cast<std::size_t>(k)]);
+  }
 };
 
 /// Decides whether the segment [a, b] (object frame) stays at signed distance >= threshold from
