@@ -152,7 +152,8 @@ TEST(SupportPlanes, CrossingOfTwoPlanesIsChecked) {
 
 // finger_clearance with planes carried along a random walk of the joints gives the exact check's
 // verdict, failing link, distance and point at every step (with fewer distance queries), on
-// convex objects; on the non-convex peanut the same holds with distance balls instead of planes.
+// convex objects; on the non-convex peanut and cow the same holds with distance balls instead of
+// planes (the failing distance to 1e-12 of the diagonal).
 TEST(FingerPlanes, CarriedPlanesKeepEveryVerdict) {
   const Hand& hand = test_hand();
   std::vector<Named> objects = convex_objects();
