@@ -99,8 +99,10 @@ SegmentClearance segment_clearance(const Object& object, const Vec3& a, const Ve
     given.add(ball.foot, ball.normal);
   }
   // Distance balls (non-convex objects only): lower bounds before any query.
+  // (Read in place: finish() writes *balls only after it has read them.)
+  static const DistanceBalls kNone;
   const bool use_balls = balls != nullptr && !object.convex();
-  const DistanceBalls known = use_balls ? *balls : DistanceBalls{};
+  const DistanceBalls& known = use_balls ? *balls : kNone;
   constexpr int kMaxNodes = 96;
   Node nodes[kMaxNodes];
   int count = 0;

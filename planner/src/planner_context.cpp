@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <optional>
 #include <sstream>
 
 #include <tbb/parallel_for.h>
@@ -253,9 +254,10 @@ bool PlannerContext::clears_object(int finger, const Pose& pose, const JointVec&
   if (std::chrono::steady_clock::now() > deadline)
     throw TimeLimitReached(time_limit_message(request.time_limit));
   const Finger& f = hand.fingers[static_cast<std::size_t>(finger)];
-  // Without planes from earlier checks, a check still uses those of its own evaluations.
-  FingerPlanes fresh;
-  if (planes == nullptr) planes = &fresh;
+  // Without planes from earlier checks, a check still uses those of its own evaluations (made
+  // only then: with the distance balls a FingerPlanes is a few kilobytes to initialise).
+  std::optional<FingerPlanes> fresh;
+  if (planes == nullptr) planes = &fresh.emplace();
   const FingerClearance c =
       finger_clearance(object, pose.p, pose.R, f, finger_links(f, q), rule, clearance_tolerance, ball, planes);
   collision_checks.fetch_add(1, std::memory_order_relaxed);
