@@ -689,10 +689,7 @@ GraspChoice initial_grasp(const PlannerContext& ctx, const std::vector<Pose>& po
       Grade gr;
       double sum = 0, low = kInf;
       for (int j = 0; j < n; ++j) {
-        std::vector<SurfaceSample> rest;
-        for (int k = 0; k < n; ++k)
-          if (k != j) rest.push_back(c[static_cast<std::size_t>(k)]);
-        const double e = ctx.epsilon(rest, kScreenEdges);
+        const double e = ctx.epsilon(contacts_without(c, j), kScreenEdges);
         if (e >= req.min_epsilon) ++gr.closed;
         sum += e;
         low = std::min(low, e);

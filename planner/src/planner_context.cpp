@@ -220,18 +220,12 @@ double PlannerContext::min_hold_epsilon(const std::vector<SurfaceSample>& contac
   // loop below would return 0 on reaching it, or earlier).
   for (std::size_t j = 0; j < contacts.size(); ++j) {
     if (static_cast<int>(j) == keep) continue;
-    std::vector<SurfaceSample> rest;
-    for (std::size_t k = 0; k < contacts.size(); ++k)
-      if (k != j) rest.push_back(contacts[k]);
-    if (epsilon_zero_without_hull(rest, edges)) return 0;
+    if (epsilon_zero_without_hull(contacts_without(contacts, static_cast<int>(j)), edges)) return 0;
   }
   double e = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < contacts.size(); ++j) {
     if (static_cast<int>(j) == keep) continue;
-    std::vector<SurfaceSample> rest;
-    for (std::size_t k = 0; k < contacts.size(); ++k)
-      if (k != j) rest.push_back(contacts[k]);
-    e = std::min(e, epsilon(rest, edges));
+    e = std::min(e, epsilon(contacts_without(contacts, static_cast<int>(j)), edges));
     if (e <= 0) return 0;
   }
   return e;

@@ -38,6 +38,14 @@ struct SurfaceSample {
   SurfaceCoords coords() const { return {uv.x(), uv.y(), 0, chart}; }  ///< (u, v, 0) of chart `chart`
 };
 
+/// The contacts without finger i's: the grasp that holds the object while finger i is away.
+inline std::vector<SurfaceSample> contacts_without(const std::vector<SurfaceSample>& contacts, int i) {
+  std::vector<SurfaceSample> rest;
+  for (std::size_t k = 0; k < contacts.size(); ++k)
+    if (static_cast<int>(k) != i) rest.push_back(contacts[k]);
+  return rest;
+}
+
 /// The free ball tangent at a contact point (tangent_ball with a0 = half the object's diagonal).
 FreeBall contact_ball(const Object& object, const Vec3& point);
 

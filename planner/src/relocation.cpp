@@ -64,15 +64,8 @@ bool RelocationPhase::run() {
   return relocated;
 }
 
-std::vector<SurfaceSample> RelocationPhase::hold_without(int i) const {
-  std::vector<SurfaceSample> hold;
-  for (int j = 0; j < ctx_.fingers; ++j)
-    if (j != i) hold.push_back(contacts_[static_cast<std::size_t>(j)]);
-  return hold;
-}
-
 bool RelocationPhase::removable(int i) const {
-  return ctx_.epsilon(hold_without(i), ctx_.request.cone_edges) >= ctx_.request.min_epsilon;
+  return ctx_.epsilon(contacts_without(contacts_, i), ctx_.request.cone_edges) >= ctx_.request.min_epsilon;
 }
 
 RelocationPhase::Undo RelocationPhase::save() const {
@@ -91,7 +84,7 @@ void RelocationPhase::load(const Undo& u) {
 bool RelocationPhase::relocate(int i, int help) {
   const std::size_t fi = static_cast<std::size_t>(i);
   const PlanRequest& r = ctx_.request;
-  const std::vector<SurfaceSample> hold = hold_without(i);
+  const std::vector<SurfaceSample> hold = contacts_without(contacts_, i);
   int room_here = 0;
   const int full = static_cast<int>(ahead_.size());
   if (help < 0 && !failing_[fi]) {

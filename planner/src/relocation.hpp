@@ -61,9 +61,8 @@ class RelocationPhase {
   };
   Undo save() const;
   void load(const Undo& u);
-  /// The grasp holding the object while finger i is away (pose independent).
-  std::vector<SurfaceSample> hold_without(int i) const;
-  /// True if that grasp's epsilon reaches the request's minimum (finger i can be lifted).
+  /// True if the grasp without finger i (contacts_without) reaches the request's minimum
+  /// epsilon: finger i can be lifted.
   bool removable(int i) const;
   /// Appends the relocation's flows (lift, chart legs or space moves, put down) for finger i to the plan.
   void append_flows(int i, const RelocationChoice& choice, int id);
