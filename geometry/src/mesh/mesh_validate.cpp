@@ -157,6 +157,7 @@ bool strictly_one_side(const Triangle3& t, const Vec3* q, int n) {
 }
 
 Point cgal_point(const Vec3& p) { return Point(p.x(), p.y(), p.z()); }
+Kernel::Triangle_3 cgal_triangle(const Triangle3& t) { return {cgal_point(t[0]), cgal_point(t[1]), cgal_point(t[2])}; }
 
 // What CGAL's self_intersections decides for two faces of a manifold, consistently oriented mesh
 // (Polygon_mesh_processing/internal do_faces_intersect, CGAL 5.5), both non-degenerate: faces
@@ -183,15 +184,11 @@ bool faces_intersect(const TriangleMesh& mesh, int f, int g) {
     const int i = fi[0], j = gj[0];
     const Vec3 a2[2] = {A[(i + 1) % 3], A[(i + 2) % 3]}, b2[2] = {B[(j + 1) % 3], B[(j + 2) % 3]};
     if (strictly_one_side(A, b2, 2) || strictly_one_side(B, a2, 2)) return false;
-    const Kernel::Triangle_3 ta(cgal_point(A[0]), cgal_point(A[1]), cgal_point(A[2]));
-    const Kernel::Triangle_3 tb(cgal_point(B[0]), cgal_point(B[1]), cgal_point(B[2]));
-    return CGAL::do_intersect(ta, Kernel::Segment_3(cgal_point(b2[0]), cgal_point(b2[1]))) ||
-           CGAL::do_intersect(tb, Kernel::Segment_3(cgal_point(a2[0]), cgal_point(a2[1])));
+    return CGAL::do_intersect(cgal_triangle(A), Kernel::Segment_3(cgal_point(b2[0]), cgal_point(b2[1]))) ||
+           CGAL::do_intersect(cgal_triangle(B), Kernel::Segment_3(cgal_point(a2[0]), cgal_point(a2[1])));
   }
   if (strictly_one_side(A, B.data(), 3) || strictly_one_side(B, A.data(), 3)) return false;
-  const Kernel::Triangle_3 ta(cgal_point(A[0]), cgal_point(A[1]), cgal_point(A[2]));
-  const Kernel::Triangle_3 tb(cgal_point(B[0]), cgal_point(B[1]), cgal_point(B[2]));
-  return CGAL::do_intersect(ta, tb);
+  return CGAL::do_intersect(cgal_triangle(A), cgal_triangle(B));
 }
 
 // CGAL's self_intersections on a manifold, consistently oriented mesh without repeated vertices in
@@ -266,7 +263,7 @@ MeshReport validate_mesh(const TriangleMesh& mesh) {
   for (std::size_t i = 0; i < mesh.faces.size(); ++i) {
     const auto& f = mesh.faces[i];
     const Vec3 &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
-    if (CGAL::collinear(Point(a.x(), a.y(), a.z()), Point(b.x(), b.y(), b.z()), Point(c.x(), c.y(), c.z())))
+    if (CGAL::collinear(cgal_point(a), cgal_point(b), cgal_point(c)))
       degenerate[i] = 1, ++r.degenerate_faces;
   }
 
